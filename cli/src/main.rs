@@ -3,7 +3,8 @@
 //! Glue over the `hydraulic_tensioner` library, one way through: the arguments are parsed
 //! ([`args`]) and turned into a validated configuration ([`config`]); a command runs the
 //! experiments and formats the results with pure functions ([`rig`], [`sweep`], [`paper`],
-//! [`gap`], [`params`], [`format`], [`plot`]); [`output`] writes the files (whole or not at all)
+//! [`gap`], [`params`], [`format`], and [`plot`] from the package's library, which the
+//! validation report's generator shares); [`output`] writes the files (whole or not at all)
 //! and prints.
 
 mod args;
@@ -13,13 +14,13 @@ mod gap;
 mod output;
 mod paper;
 mod params;
-mod plot;
 mod progress;
 mod rig;
 mod sweep;
 
 use clap::Parser;
 use std::process::ExitCode;
+use tensioner_cli::plot;
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();

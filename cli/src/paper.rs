@@ -11,7 +11,7 @@ use crate::args::PaperArgs;
 use crate::config;
 use crate::format::{self, sig, Align, Table};
 use crate::output::Output;
-use crate::plot::{self, Figure, Legend, Mark, Panel, Series};
+use crate::plot::{self, Figure, Legend, Mark, Panel, Series, Style};
 use crate::progress;
 use anyhow::{anyhow, Context, Result};
 use hydraulic_tensioner::paper::{self, CaseResult, Conditions, ModelPeaks, PaperCase, Quantity};
@@ -373,6 +373,7 @@ pub fn figure(outcomes: &[Outcome]) -> Figure {
                 x_label: x_label.into(),
                 y_label: y_label.into(),
                 series,
+                y_range: None,
                 legend,
             }
         })
@@ -382,6 +383,7 @@ pub fn figure(outcomes: &[Outcome]) -> Figure {
         panels,
         grid: (rows, 2),
         size: (1400, 450 * rows as u32),
+        style: Style::STANDALONE,
     }
 }
 

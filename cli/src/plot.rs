@@ -1,6 +1,8 @@
 //! Line plots (hysteresis loops, time traces, peak force vs a swept value) rendered in memory
-//! as SVG or PNG with plotters. Text is drawn with a DejaVu Sans subset compiled into the
-//! binary (`cli/assets/`), so plots look the same with or without system fonts.
+//! as SVG or PNG with plotters, for the `tensioner` commands and for the figures of
+//! `docs/validation.md` (`tools/`, through this crate's library). Text is drawn with a DejaVu
+//! Sans subset compiled into the binary (`cli/assets/`), so plots look the same with or
+//! without system fonts.
 
 use anyhow::{anyhow, bail, Result};
 use plotters::coord::Shift;
@@ -51,6 +53,8 @@ pub enum Mark {
     Points,
     /// A dashed line (reference values).
     Dashed,
+    /// Crosses only (reference values).
+    Crosses,
 }
 
 /// One curve.
@@ -64,6 +68,18 @@ pub struct Series {
     pub mark: Mark,
     /// Colour; default: the next one of the palette.
     pub color: Option<RGBColor>,
+}
+
+impl Series {
+    /// A labelled line in `color`.
+    pub fn line(label: &str, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Series {
+            label: Some(label.into()),
+            points,
+            mark: Mark::Line,
+            color: Some(color),
+        }
+    }
 }
 
 /// Where a panel's legend goes.
@@ -83,7 +99,52 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Fixed y range; default: the data's, padded.
+    pub y_range: Option<(f64, f64)>,
     pub legend: Legend,
+}
+
+/// Text sizes, margins and line patterns of a figure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Style {
+    /// Panel titles (px).
+    pub caption: u32,
+    /// Tick labels and legend entries (px).
+    pub labels: u32,
+    /// Axis descriptions (px).
+    pub axis: u32,
+    /// Space around each panel (px).
+    pub margin: u32,
+    /// Height of the x axis' label area and width of the y axis' (px).
+    pub label_areas: (u32, u32),
+    /// Colour of the light grid lines.
+    pub grid: RGBColor,
+    /// Dash and gap of a dashed line, then of its legend sample (px).
+    pub dashes: [(u32, u32); 2],
+}
+
+impl Style {
+    /// Figures of their own (the commands' `--plot` files).
+    pub const STANDALONE: Style = Style {
+        caption: 20,
+        labels: 14,
+        axis: 16,
+        margin: 14,
+        label_areas: (44, 70),
+        grid: RGBColor(238, 238, 238),
+        dashes: [(8, 5), (6, 3)],
+    };
+
+    /// Dense multi-panel figures of the validation report, a little smaller.
+    pub const REPORT: Style = Style {
+        caption: 18,
+        labels: 13,
+        axis: 14,
+        margin: 12,
+        label_areas: (42, 64),
+        grid: RGBColor(236, 236, 236),
+        dashes: [(7, 4), (5, 3)],
+    };
 }
 
 /// A figure: panels on a grid.
@@ -95,6 +156,8 @@ pub struct Figure {
     pub grid: (usize, usize),
     /// Pixel size of the whole figure.
     pub size: (u32, u32),
+    /// Text sizes and margins.
+    pub style: Style,
 }
 
 impl Figure {
@@ -104,6 +167,7 @@ impl Figure {
             panels: vec![panel],
             grid: (1, 1),
             size: (900, 600),
+            style: Style::STANDALONE,
         }
     }
 
@@ -114,6 +178,7 @@ impl Figure {
             panels,
             grid: (n, 1),
             size: (900, 400 * n as u32),
+            style: Style::STANDALONE,
         }
     }
 }
@@ -136,6 +201,12 @@ const PALETTE: [RGBColor; 10] = [
 pub fn palette(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
+
+/// Black, for reference values that belong to no one curve.
+pub const BLACK: RGBColor = RGBColor(0, 0, 0);
+
+/// Grey, for reference lines that belong to no one curve.
+pub const GREY: RGBColor = RGBColor(160, 160, 160);
 
 /// Makes the bundled font the `sans-serif` family (once per process).
 fn register_font() {
@@ -211,69 +282,90 @@ fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let st = &fig.style;
     root.fill(&WHITE)?;
     for (area, panel) in root.split_evenly(fig.grid).iter().zip(&fig.panels) {
         let points = || panel.series.iter().flat_map(|s| s.points.iter());
         let x = padded(points().map(|p| p.0));
-        let y = padded(points().map(|p| p.1));
+        let y = match panel.y_range {
+            Some((lo, hi)) => lo..hi,
+            None => padded(points().map(|p| p.1)),
+        };
         let mut chart = ChartBuilder::on(area)
-            .caption(&panel.title, (FAMILY, 20))
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(70)
+            .caption(&panel.title, (FAMILY, st.caption))
+            .margin(st.margin)
+            .x_label_area_size(st.label_areas.0)
+            .y_label_area_size(st.label_areas.1)
             .build_cartesian_2d(x, y)?;
         chart
             .configure_mesh()
             .x_desc(panel.x_label.as_str())
             .y_desc(panel.y_label.as_str())
-            .label_style((FAMILY, 14))
-            .axis_desc_style((FAMILY, 16))
+            .label_style((FAMILY, st.labels))
+            .axis_desc_style((FAMILY, st.axis))
             .max_light_lines(4)
-            .light_line_style(RGBColor(238, 238, 238))
+            .light_line_style(st.grid)
             .draw()?;
         for (i, s) in panel.series.iter().enumerate() {
             let color = s.color.unwrap_or_else(|| palette(i));
             let label = s.label.as_deref();
-            if s.mark == Mark::Points {
-                let drawn = chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
-                if let Some(label) = label {
-                    drawn
-                        .label(label)
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+            match s.mark {
+                Mark::Points => {
+                    let drawn = chart
+                        .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
+                    if let Some(label) = label {
+                        drawn
+                            .label(label)
+                            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                    }
                 }
-                continue;
-            }
-            if s.mark == Mark::Dashed {
-                let drawn = chart.draw_series(DashedLineSeries::new(
-                    s.points.iter().copied(),
-                    8,
-                    5,
-                    color.stroke_width(2),
-                ))?;
-                if let Some(label) = label {
-                    drawn.label(label).legend(move |(x, y)| {
-                        DashedPathElement::new(
-                            vec![(x, y), (x + 20, y)],
-                            6,
-                            3,
-                            color.stroke_width(2),
-                        )
-                    });
+                Mark::Crosses => {
+                    let drawn = chart.draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Cross::new(p, 6, color.stroke_width(2))),
+                    )?;
+                    if let Some(label) = label {
+                        drawn.label(label).legend(move |(x, y)| {
+                            Cross::new((x + 10, y), 6, color.stroke_width(2))
+                        });
+                    }
                 }
-                continue;
-            }
-            let drawn = chart.draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                color.stroke_width(2),
-            ))?;
-            if let Some(label) = label {
-                drawn.label(label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-            }
-            if s.mark == Mark::LinePoints {
-                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+                Mark::Dashed => {
+                    let [(dash, gap), (legend_dash, legend_gap)] = st.dashes;
+                    let drawn = chart.draw_series(DashedLineSeries::new(
+                        s.points.iter().copied(),
+                        dash,
+                        gap,
+                        color.stroke_width(2),
+                    ))?;
+                    if let Some(label) = label {
+                        drawn.label(label).legend(move |(x, y)| {
+                            DashedPathElement::new(
+                                vec![(x, y), (x + 20, y)],
+                                legend_dash,
+                                legend_gap,
+                                color.stroke_width(2),
+                            )
+                        });
+                    }
+                }
+                Mark::Line | Mark::LinePoints => {
+                    let drawn = chart.draw_series(LineSeries::new(
+                        s.points.iter().copied(),
+                        color.stroke_width(2),
+                    ))?;
+                    if let Some(label) = label {
+                        drawn.label(label).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                        });
+                    }
+                    if s.mark == Mark::LinePoints {
+                        chart.draw_series(
+                            s.points.iter().map(|&p| Circle::new(p, 3, color.filled())),
+                        )?;
+                    }
+                }
             }
         }
         if panel.series.iter().any(|s| s.label.is_some()) {
@@ -285,7 +377,7 @@ fn draw<DB: DrawingBackend>(
                 })
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(180, 180, 180))
-                .label_font((FAMILY, 14))
+                .label_font((FAMILY, st.labels))
                 .draw()?;
         }
     }
@@ -312,6 +404,7 @@ mod tests {
                 mark: Mark::LinePoints,
                 color: None,
             }],
+            y_range: None,
             legend: Legend::UpperLeft,
         })
     }
@@ -327,6 +420,39 @@ mod tests {
         let png = render(&figure(), Format::Png).unwrap();
         assert_eq!(&png[1..4], b"PNG");
         assert!(png.len() > 10_000);
+    }
+
+    #[test]
+    fn report_figure_with_crosses_and_a_fixed_range() {
+        let fig = Figure {
+            panels: vec![Panel {
+                title: "t".into(),
+                x_label: "x".into(),
+                y_label: "y".into(),
+                series: vec![
+                    Series::line("a", vec![(0.0, 0.0), (1.0, 1.0)], palette(0)),
+                    Series {
+                        label: None,
+                        points: vec![(0.5, 0.2)],
+                        mark: Mark::Crosses,
+                        color: Some(BLACK),
+                    },
+                    Series {
+                        label: Some("b".into()),
+                        points: vec![(0.0, 0.5), (1.0, 0.5)],
+                        mark: Mark::Dashed,
+                        color: Some(GREY),
+                    },
+                ],
+                y_range: Some((-1.0, 2.0)),
+                legend: Legend::UpperMiddle,
+            }],
+            grid: (1, 1),
+            size: (400, 300),
+            style: Style::REPORT,
+        };
+        let s = String::from_utf8(render(&fig, Format::Svg).unwrap()).unwrap();
+        assert!(s.starts_with("<svg") && s.contains("<text") && s.contains("<polyline"));
     }
 
     #[test]

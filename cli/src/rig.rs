@@ -178,6 +178,7 @@ fn loop_figure(run: &RigRun) -> Figure {
         x_label: "plunger stroke [mm]".into(),
         y_label: "force on the guide [N]".into(),
         series: vec![loop_series(&run.result.loop_samples, None)],
+        y_range: None,
         legend: Legend::UpperLeft,
     })
 }
@@ -197,6 +198,7 @@ fn time_figure(run: &RigRun) -> Figure {
             x_label: "time in the cycle [ms]".into(),
             y_label: "chamber pressure [MPa abs]".into(),
             series: vec![trace("chamber pressure", &|x| x.pressure * 1e-6)],
+            y_range: None,
             legend: Legend::UpperMiddle,
         },
         Panel {
@@ -207,6 +209,7 @@ fn time_figure(run: &RigRun) -> Figure {
                 trace("leakage", &|x| x.leakage_flow * 1e9),
                 trace("check valve (into chamber)", &|x| x.check_valve_flow * 1e9),
             ],
+            y_range: None,
             legend: Legend::UpperMiddle,
         },
     ])

@@ -423,6 +423,7 @@ fn loops_figure(run: &SweepRun) -> Figure {
                 )
             })
             .collect(),
+        y_range: None,
         legend: Legend::UpperLeft,
     })
 }
@@ -453,6 +454,7 @@ fn peak_figure(run: &SweepRun) -> Figure {
             mark: Mark::LinePoints,
             color: None,
         }],
+        y_range: None,
         legend: Legend::UpperLeft,
     })
 }

@@ -1,6 +1,7 @@
 //! Tools around the library that are not part of the model: the identification of
 //! `params/paper-fit.json` on the paper's published numbers ([`identify`]) and the generator of
-//! `docs/validation.md` (`src/bin/validation.rs`).
+//! `docs/validation.md` (`src/bin/validation.rs`, whose figures are drawn by the CLI's
+//! `tensioner_cli::plot`).
 //!
 //! Nothing here changes the physics: every number the report shows is a rig run of the
 //! library with a parameter set.
@@ -9,5 +10,4 @@ pub mod cases;
 pub mod frequency;
 pub mod identify;
 pub mod lm;
-pub mod plot;
 pub mod report;

@@ -18,10 +18,12 @@ use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
+use tensioner_cli::plot::{
+    self, palette, Figure, Format, Legend, Mark, Panel, Series, Style, BLACK, GREY,
+};
 use tensioner_tools::cases::{self, Run};
 use tensioner_tools::frequency::{self, Maximum, Point};
 use tensioner_tools::identify::{self, Identification, Reading, Unknown};
-use tensioner_tools::plot::{self, Figure, Legend, Mark, Panel, Series, BLACK, GREY};
 use tensioner_tools::report::{pct, pct_flag, sig, Table};
 
 /// The work item's target.
@@ -422,11 +424,14 @@ fn quantity_label(q: Quantity) -> &'static str {
 
 /// Writes `name.svg` into `dir`, and a PNG copy into `$VALIDATION_PNG_DIR` if that is set.
 fn save(dir: &Path, name: &str, fig: &Figure) -> Result<()> {
-    std::fs::write(dir.join(format!("{}.svg", name)), plot::svg(fig)?)?;
+    std::fs::write(
+        dir.join(format!("{}.svg", name)),
+        plot::render(fig, Format::Svg)?,
+    )?;
     if let Some(png_dir) = std::env::var_os("VALIDATION_PNG_DIR") {
         std::fs::write(
             Path::new(&png_dir).join(format!("{}.png", name)),
-            plot::png(fig)?,
+            plot::render(fig, Format::Png)?,
         )?;
     }
     Ok(())
@@ -466,13 +471,13 @@ fn write_figures(
                 .map(|s| s.stroke * 1e3)
                 .unwrap_or(0.0);
             crosses.push((at_peak, c.paper));
-            series.push(Series::line(&varied(c), pts, k));
+            series.push(Series::line(&varied(c), pts, palette(k)));
         }
         series.push(Series {
             label: Some("paper: peak force".into()),
             points: crosses,
             mark: Mark::Crosses,
-            color: BLACK,
+            color: Some(BLACK),
         });
         panels.push(Panel {
             title: format!("Fig. {} (paper-fit set)", fig),
@@ -487,6 +492,7 @@ fn write_figures(
         panels,
         grid: (2, 2),
         size: (1300, 950),
+        style: Style::REPORT,
     };
     save(dir, "loops", &fig)?;
 
@@ -522,13 +528,13 @@ fn write_figures(
                 .map(|s| s.t * 1e3)
                 .unwrap_or(0.0);
             crosses.push((t_peak, c.paper));
-            series.push(Series::line(&varied(c), pts, k));
+            series.push(Series::line(&varied(c), pts, palette(k)));
         }
         series.push(Series {
             label: Some("paper: peak".into()),
             points: crosses,
             mark: Mark::Crosses,
-            color: BLACK,
+            color: Some(BLACK),
         });
         panels.push(Panel {
             title: format!("Fig. {} (paper-fit set), 0.2 mm at 100 Hz", fig),
@@ -547,6 +553,7 @@ fn write_figures(
         panels,
         grid: (1, 2),
         size: (1300, 480),
+        style: Style::REPORT,
     };
     save(dir, "time", &fig)?;
 
@@ -568,7 +575,7 @@ fn write_figures(
                         .map(|(i, r)| (idx(i), 100.0 * r.result.error))
                         .collect(),
                     mark: Mark::Points,
-                    color: 0,
+                    color: Some(palette(0)),
                 },
                 Series {
                     label: Some("Table 1 literal (clipped at +60 %)".into()),
@@ -578,19 +585,19 @@ fn write_figures(
                         .map(|(i, r)| (idx(i), (100.0 * r.result.error).min(60.0)))
                         .collect(),
                     mark: Mark::Crosses,
-                    color: 3,
+                    color: Some(palette(3)),
                 },
                 Series {
                     label: Some("+-5 %".into()),
                     points: band(5.0),
                     mark: Mark::Dashed,
-                    color: GREY,
+                    color: Some(GREY),
                 },
                 Series {
                     label: None,
                     points: band(-5.0),
                     mark: Mark::Dashed,
-                    color: GREY,
+                    color: Some(GREY),
                 },
             ],
             y_range: Some((-50.0, 95.0)),
@@ -598,6 +605,7 @@ fn write_figures(
         }],
         grid: (1, 1),
         size: (1000, 420),
+        style: Style::REPORT,
     };
     save(dir, "residuals", &fig)?;
 
@@ -610,7 +618,7 @@ fn write_figures(
         force.push(Series::line(
             &amp_label(a),
             s.iter().map(|p| (p.f, p.peak_force)).collect(),
-            k,
+            palette(k),
         ));
         force.push(Series {
             label: if k == 2 {
@@ -620,17 +628,17 @@ fn write_figures(
             },
             points: s4.iter().map(|p| (p.f, p.peak_force)).collect(),
             mark: Mark::Dashed,
-            color: k,
+            color: Some(palette(k)),
         });
         energy.push(Series::line(
             &amp_label(a),
             s.iter().map(|p| (p.f, p.energy)).collect(),
-            k,
+            palette(k),
         ));
         pmin.push(Series::line(
             &amp_label(a),
             s.iter().map(|p| (p.f, p.min_pressure * 1e-6)).collect(),
-            k,
+            palette(k),
         ));
     }
     let maxima: Vec<(f64, f64)> = scans
@@ -643,7 +651,7 @@ fn write_figures(
         label: Some("predicted maximum".into()),
         points: maxima,
         mark: Mark::Points,
-        color: BLACK,
+        color: Some(BLACK),
     });
     let paper100: Vec<(f64, f64)> = cases
         .iter()
@@ -659,13 +667,13 @@ fn write_figures(
         label: Some("paper, Fig. 9 (simulation, 100 Hz)".into()),
         points: paper100,
         mark: Mark::Crosses,
-        color: BLACK,
+        color: Some(BLACK),
     });
     pmin.push(Series {
         label: Some("air saturation (atmospheric)".into()),
         points: vec![(20.0, 0.101325), (400.0, 0.101325)],
         mark: Mark::Dashed,
-        color: GREY,
+        color: Some(GREY),
     });
     let fig = Figure {
         panels: vec![
@@ -697,6 +705,7 @@ fn write_figures(
         ],
         grid: (3, 1),
         size: (1000, 1250),
+        style: Style::REPORT,
     };
     save(dir, "frequency", &fig)?;
     Ok(())

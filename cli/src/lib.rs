@@ -1,0 +1,5 @@
+//! The library part of the `tensioner` package: what other workspace members use too. The
+//! validation report's generator (`tools/`) draws its figures with [`plot`], so the commands'
+//! plots and the report's share one renderer and one bundled font.
+
+pub mod plot;

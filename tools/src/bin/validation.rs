@@ -12,6 +12,7 @@ use anyhow::{Context, Result};
 use hydraulic_tensioner::model::oil;
 use hydraulic_tensioner::paper::{PaperCase, Quantity};
 use hydraulic_tensioner::param_file::ParamSet;
+use hydraulic_tensioner::rig::LoopSample;
 use hydraulic_tensioner::variables::{self, PARAMETERS};
 use hydraulic_tensioner::Params;
 use std::f64::consts::PI;
@@ -437,6 +438,40 @@ fn save(dir: &Path, name: &str, fig: &Figure) -> Result<()> {
     Ok(())
 }
 
+/// The loops of the cases of Fig. `fig` (`point` of every sample), one curve a case, and the
+/// paper's values as crosses at the model's point of the largest `point(..).1`.
+fn case_curves(
+    cases: &[PaperCase],
+    runs: &[Run],
+    fig: u64,
+    point: impl Fn(&LoopSample) -> (f64, f64),
+    paper_label: &str,
+) -> Vec<Series> {
+    let mut series = Vec::new();
+    let mut crosses = Vec::new();
+    for (k, (c, r)) in cases
+        .iter()
+        .zip(runs)
+        .filter(|(c, _)| c.figure == fig)
+        .enumerate()
+    {
+        let pts: Vec<(f64, f64)> = r.rig.loop_samples.iter().map(&point).collect();
+        let at_peak = pts
+            .iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map_or(0.0, |p| p.0);
+        crosses.push((at_peak, c.paper));
+        series.push(Series::line(&varied(c), pts, palette(k)));
+    }
+    series.push(Series {
+        label: Some(paper_label.into()),
+        points: crosses,
+        mark: Mark::Crosses,
+        color: Some(BLACK),
+    });
+    series
+}
+
 fn write_figures(
     dir: &Path,
     cases: &[PaperCase],
@@ -449,36 +484,13 @@ fn write_figures(
     // stroke of peak force.
     let mut panels = Vec::new();
     for fig in [9u64, 10, 11, 12] {
-        let mut series = Vec::new();
-        let mut crosses = Vec::new();
-        for (k, (c, r)) in cases
-            .iter()
-            .zip(fit_runs)
-            .filter(|(c, _)| c.figure == fig)
-            .enumerate()
-        {
-            let pts: Vec<(f64, f64)> = r
-                .rig
-                .loop_samples
-                .iter()
-                .map(|s| (s.stroke * 1e3, s.force))
-                .collect();
-            let at_peak = r
-                .rig
-                .loop_samples
-                .iter()
-                .max_by(|a, b| a.force.total_cmp(&b.force))
-                .map(|s| s.stroke * 1e3)
-                .unwrap_or(0.0);
-            crosses.push((at_peak, c.paper));
-            series.push(Series::line(&varied(c), pts, palette(k)));
-        }
-        series.push(Series {
-            label: Some("paper: peak force".into()),
-            points: crosses,
-            mark: Mark::Crosses,
-            color: Some(BLACK),
-        });
+        let series = case_curves(
+            cases,
+            fit_runs,
+            fig,
+            |s| (s.stroke * 1e3, s.force),
+            "paper: peak force",
+        );
         panels.push(Panel {
             title: format!("Fig. {} (paper-fit set)", fig),
             x_label: "plunger stroke [mm]".into(),
@@ -502,40 +514,17 @@ fn write_figures(
         (13u64, Quantity::PeakPressure),
         (14, Quantity::PeakLeakageFlow),
     ] {
-        let mut series = Vec::new();
-        let mut crosses = Vec::new();
-        for (k, (c, r)) in cases
-            .iter()
-            .zip(fit_runs)
-            .filter(|(c, _)| c.figure == fig)
-            .enumerate()
-        {
-            let value = |s: &hydraulic_tensioner::rig::LoopSample| match q {
-                Quantity::PeakPressure => (s.pressure - 101_325.0) * 1e-6,
-                _ => s.leakage_flow * 1e9,
-            };
-            let pts: Vec<(f64, f64)> = r
-                .rig
-                .loop_samples
-                .iter()
-                .map(|s| (s.t * 1e3, value(s)))
-                .collect();
-            let t_peak = r
-                .rig
-                .loop_samples
-                .iter()
-                .max_by(|a, b| value(a).total_cmp(&value(b)))
-                .map(|s| s.t * 1e3)
-                .unwrap_or(0.0);
-            crosses.push((t_peak, c.paper));
-            series.push(Series::line(&varied(c), pts, palette(k)));
-        }
-        series.push(Series {
-            label: Some("paper: peak".into()),
-            points: crosses,
-            mark: Mark::Crosses,
-            color: Some(BLACK),
-        });
+        let value = |s: &LoopSample| match q {
+            Quantity::PeakPressure => (s.pressure - 101_325.0) * 1e-6,
+            _ => s.leakage_flow * 1e9,
+        };
+        let series = case_curves(
+            cases,
+            fit_runs,
+            fig,
+            |s| (s.t * 1e3, value(s)),
+            "paper: peak",
+        );
         panels.push(Panel {
             title: format!("Fig. {} (paper-fit set), 0.2 mm at 100 Hz", fig),
             x_label: "time in the cycle [ms] (stroke = 0.2 mm sin(2 pi 100 Hz t))".into(),

@@ -31,10 +31,12 @@
 //!
 //! Any violation is a panic with a description, which the fuzzer reports as a crash.
 
-use crate::host::{callbacks, state_of, Message, Recorder, ERROR, OK, WARNING};
+use crate::host::{
+    boolean_vrs, callbacks, instance_of, real_vrs, state_of, Fmu, Message, Recorder, ERROR, OK,
+    WARNING,
+};
 use hydraulic_tensioner::fmi2::exports::*;
 use hydraulic_tensioner::fmi2::fmu_state::FmuState;
-use hydraulic_tensioner::fmi2::instance::Instance;
 use hydraulic_tensioner::fmi2::logging::Category;
 use hydraulic_tensioner::fmi2::state::State;
 use hydraulic_tensioner::fmi2::types::*;
@@ -880,27 +882,13 @@ struct Fresh {
     probe: Vec<u64>,
 }
 
-fn all_real_vrs() -> Vec<u32> {
-    variables::all()
-        .filter(|v| v.ty == VarType::Real)
-        .map(|v| v.vr)
-        .collect()
-}
-
-fn all_boolean_vrs() -> Vec<u32> {
-    variables::all()
-        .filter(|v| v.ty == VarType::Boolean)
-        .map(|v| v.vr)
-        .collect()
-}
-
 /// Values of every Real and Boolean variable of `c` (panics on a non-OK status).
 unsafe fn read_everything(c: fmi2Component) -> (Vec<u64>, Vec<fmi2Boolean>) {
-    let reals = all_real_vrs();
+    let reals = real_vrs();
     let mut values = vec![0.0; reals.len()];
     let s = fmi2GetReal(c, reals.as_ptr(), reals.len(), values.as_mut_ptr());
     assert_eq!(s, OK, "fmi2GetReal of every Real variable");
-    let booleans = all_boolean_vrs();
+    let booleans = boolean_vrs();
     let mut flags = vec![0; booleans.len()];
     let s = fmi2GetBoolean(c, booleans.as_ptr(), booleans.len(), flags.as_mut_ptr());
     assert_eq!(s, OK, "fmi2GetBoolean of every Boolean variable");
@@ -934,35 +922,15 @@ unsafe fn probe(c: fmi2Component) -> Vec<u64> {
 fn fresh() -> &'static Fresh {
     static FRESH: OnceLock<Fresh> = OnceLock::new();
     FRESH.get_or_init(|| {
-        let name = CString::new("fresh").unwrap();
-        let guid = CString::new(GUID).unwrap();
-        let cb = fmi2CallbackFunctions {
-            logger: None,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: ptr::null_mut(),
-        };
-        // SAFETY: valid arguments; the instance is freed below.
-        unsafe {
-            let c = fmi2Instantiate(
-                name.as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                ptr::null(),
-                &cb,
-                fmi2False,
-                fmi2False,
-            );
-            assert!(!c.is_null());
-            let (reals, booleans) = read_everything(c);
-            let probe = probe(c);
-            fmi2FreeInstance(c);
-            Fresh {
-                reals,
-                booleans,
-                probe,
-            }
+        let fmu = Fmu::new("fresh", false);
+        // SAFETY: a live instance (freed when `fmu` drops).
+        let (reals, booleans) = unsafe { read_everything(fmu.c) };
+        // SAFETY: as above.
+        let probe = unsafe { probe(fmu.c) };
+        Fresh {
+            reals,
+            booleans,
+            probe,
         }
     })
 }
@@ -1032,6 +1000,33 @@ fn contains_any(text: &str, hints: &[String]) -> bool {
     hints.iter().any(|h| text.contains(h.as_str()))
 }
 
+/// An array argument: `values`, or NULL where the operation asks for one (`null`) and the
+/// array is not empty (a NULL array of length 0 is legal).
+fn array<T>(values: &[T], null: bool) -> *const T {
+    if null && !values.is_empty() {
+        ptr::null()
+    } else {
+        values.as_ptr()
+    }
+}
+
+/// [`array`] for an output array.
+fn array_mut<T>(values: &mut [T], null: bool) -> *mut T {
+    if null && !values.is_empty() {
+        ptr::null_mut()
+    } else {
+        values.as_mut_ptr()
+    }
+}
+
+/// The value references of one call: each with its variable (if the table has one), the bare
+/// numbers for the C array, and what an error about them may name.
+struct Refs {
+    vars: Vec<(u32, Option<&'static Variable>)>,
+    vrs: Vec<u32>,
+    hints: Vec<String>,
+}
+
 impl Runner {
     /// A runner with no instance yet.
     pub fn new() -> Self {
@@ -1061,6 +1056,13 @@ impl Runner {
         self.slots[inst as usize % INSTANCES]
             .as_ref()
             .map_or(ptr::null_mut(), |s| s.c)
+    }
+
+    /// The time of instance slot `inst` (`None`: no instance there).
+    fn time(&self, inst: u8) -> Option<f64> {
+        let c = self.component(inst);
+        // SAFETY: live instance, no call in progress.
+        (!c.is_null()).then(|| unsafe { instance_of(c).core.time })
     }
 
     fn fail(&self, what: String) -> ! {
@@ -1198,7 +1200,7 @@ impl Runner {
                     self.tally.failed_steps += 1;
                     if trace() || std::env::var_os("HARDENING_FAILED_STEPS").is_some() {
                         // SAFETY: live instance.
-                        let core = unsafe { &(*(c as *const Instance)).core };
+                        let core = unsafe { &instance_of(c).core };
                         eprintln!(
                             "failed step: {:?} inputs {:?} acceleration {:?}",
                             new.last().map(|m| m.text.as_str()),
@@ -1438,7 +1440,7 @@ impl Runner {
             None => return,
         };
         // SAFETY: live instance, no call in progress.
-        let logger = unsafe { &(*(slot.c as *const Instance)).logger };
+        let logger = unsafe { &instance_of(slot.c).logger };
         for (cat, flag) in [
             (Category::Events, EVENTS),
             (Category::StatusWarning, LOG_WARNING),
@@ -1454,6 +1456,19 @@ impl Runner {
                     expected
                 ));
             }
+        }
+    }
+
+    /// Frees `old` (if any), the state of a slot about to be overwritten, through instance
+    /// slot `inst`.
+    fn free_replaced(&self, inst: u8, mut old: fmi2FMUstate) {
+        if !old.is_null() {
+            // SAFETY: a live state of this FMU, freed once (its slot is overwritten next);
+            // `inst` holds a live instance (the call that replaces the state succeeded).
+            assert_eq!(
+                unsafe { fmi2FreeFMUstate(self.component(inst), &mut old) },
+                OK
+            );
         }
     }
 
@@ -1501,15 +1516,20 @@ impl Runner {
         }
     }
 
-    fn vr_hints(&self, vrs: &[(u32, Option<&'static Variable>)]) -> Vec<String> {
+    fn refs(&self, vrs: impl Iterator<Item = Vr>) -> Refs {
+        let vars: Vec<(u32, Option<&'static Variable>)> = vrs.map(|r| self.var_of(r)).collect();
         let mut hints = Vec::new();
-        for (r, var) in vrs {
+        for (r, var) in &vars {
             hints.push(format!("value reference {}", r));
             if let Some(v) = var {
                 hints.push(v.name.to_string());
             }
         }
-        hints
+        Refs {
+            vrs: vars.iter().map(|r| r.0).collect(),
+            vars,
+            hints,
+        }
     }
 
     fn op(&mut self, op: &Op) {
@@ -1540,11 +1560,7 @@ impl Runner {
                         .flatten()
                         .map(|s| format!("\"{}\"", s.to_str().unwrap())),
                 );
-                let arr = if *null_array && !ptrs.is_empty() {
-                    ptr::null()
-                } else {
-                    ptrs.as_ptr()
-                };
+                let arr = array(&ptrs, *null_array);
                 let (on, n) = (*on, ptrs.len());
                 let status = self.call(*inst, Call::SetDebugLogging, &hints, None, |c| {
                     // SAFETY: an array of `n` strings or NULL.
@@ -1659,33 +1675,26 @@ impl Runner {
             }
             Op::GetReal { inst, vrs, null } | Op::GetBoolean { inst, vrs, null } => {
                 let real = matches!(op, Op::GetReal { .. });
-                let resolved: Vec<(u32, Option<&'static Variable>)> =
-                    vrs.iter().map(|&r| self.var_of(r)).collect();
-                let refs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
-                let mut hints = self.vr_hints(&resolved);
+                let Refs {
+                    vars,
+                    vrs,
+                    mut hints,
+                } = self.refs(vrs.iter().copied());
                 // The outputs before initialization need the start state, which an
                 // inadmissible parameter set (or stroke) cannot give: the reason names it.
                 hints.extend(self.vars.iter().map(|v| v.name.to_string()));
-                let n = refs.len();
-                let vr_ptr = if *null == 1 && n > 0 {
-                    ptr::null()
-                } else {
-                    refs.as_ptr()
-                };
+                let n = vrs.len();
+                let vr_ptr = array(&vrs, *null == 1);
                 if real {
                     let mut values = vec![f64::NAN; n];
-                    let out = if *null == 2 && n > 0 {
-                        ptr::null_mut()
-                    } else {
-                        values.as_mut_ptr()
-                    };
+                    let out = array_mut(&mut values, *null == 2);
                     let status = self.call(*inst, Call::GetReal, &hints, None, |c| {
                         // SAFETY: arrays of `n` or NULL.
                         unsafe { fmi2GetReal(c, vr_ptr, n, out) }
                     });
                     if status == OK {
-                        self.check_values(&refs, &values);
-                        let unknown = resolved
+                        self.check_values(&vrs, &values);
+                        let unknown = vars
                             .iter()
                             .find(|(_, v)| v.is_none_or(|v| v.ty != VarType::Real));
                         if let Some((r, _)) = unknown {
@@ -1694,11 +1703,7 @@ impl Runner {
                     }
                 } else {
                     let mut values: Vec<fmi2Boolean> = vec![7; n];
-                    let out = if *null == 2 && n > 0 {
-                        ptr::null_mut()
-                    } else {
-                        values.as_mut_ptr()
-                    };
+                    let out = array_mut(&mut values, *null == 2);
                     let status = self.call(*inst, Call::GetBoolean, &hints, None, |c| {
                         // SAFETY: arrays of `n` or NULL.
                         unsafe { fmi2GetBoolean(c, vr_ptr, n, out) }
@@ -1709,46 +1714,38 @@ impl Runner {
                 }
             }
             Op::SetReal { inst, items, null } => {
-                let resolved: Vec<(u32, Option<&'static Variable>)> =
-                    items.iter().map(|(r, _)| self.var_of(*r)).collect();
-                let refs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
+                let Refs {
+                    vars,
+                    vrs,
+                    mut hints,
+                } = self.refs(items.iter().map(|(r, _)| *r));
                 let values: Vec<f64> = items
                     .iter()
-                    .zip(&resolved)
+                    .zip(&vars)
                     .map(|((_, v), (_, var))| resolve(*v, *var))
                     .collect();
-                let mut hints = self.vr_hints(&resolved);
                 hints.push("chamber volume".into());
-                let n = refs.len();
-                let vr_ptr = if *null == 1 && n > 0 {
-                    ptr::null()
-                } else {
-                    refs.as_ptr()
-                };
-                let val_ptr = if *null == 2 && n > 0 {
-                    ptr::null()
-                } else {
-                    values.as_ptr()
-                };
+                let n = vrs.len();
+                let vr_ptr = array(&vrs, *null == 1);
+                let val_ptr = array(&values, *null == 2);
                 let c = self.component(*inst);
                 // SAFETY: live instance or NULL.
-                let before =
-                    (!c.is_null()).then(|| unsafe { (*(c as *const Instance)).core.clone() });
+                let before = (!c.is_null()).then(|| unsafe { instance_of(c).core.clone() });
                 let status = self.call(*inst, Call::SetReal, &hints, None, |c| {
                     // SAFETY: arrays of `n` or NULL.
                     unsafe { fmi2SetReal(c, vr_ptr, n, val_ptr) }
                 });
                 if let Some(before) = before {
                     // SAFETY: live instance.
-                    let now = unsafe { &(*(c as *const Instance)).core };
+                    let now = unsafe { &instance_of(c).core };
                     if status != OK && (now.params != before.params || now.inputs != before.inputs)
                     {
                         self.fail("a refused fmi2SetReal changed values".into());
                     }
                     if status == OK {
                         // Every value is stored, the last of duplicates winning.
-                        for &r in &refs {
-                            let last = refs.iter().rposition(|&q| q == r).expect("r is in refs");
+                        for &r in &vrs {
+                            let last = vrs.iter().rposition(|&q| q == r).expect("r is in vrs");
                             let stored = now.inputs.get(r).or_else(|| now.params.get(r));
                             if stored.map(f64::to_bits) != Some(values[last].to_bits()) {
                                 self.fail(format!(
@@ -1757,7 +1754,7 @@ impl Runner {
                                 ));
                             }
                         }
-                        let bad = resolved.iter().zip(&values).find(|((_, var), x)| {
+                        let bad = vars.iter().zip(&values).find(|((_, var), x)| {
                             var.is_none_or(|v| {
                                 v.ty != VarType::Real
                                     || v.causality == Causality::Output
@@ -1774,26 +1771,15 @@ impl Runner {
                 }
             }
             Op::SetBoolean { inst, items, null } => {
-                let resolved: Vec<(u32, Option<&'static Variable>)> =
-                    items.iter().map(|(r, _)| self.var_of(*r)).collect();
-                let refs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
+                let Refs { vrs, hints, .. } = self.refs(items.iter().map(|(r, _)| *r));
                 let table = [fmi2False, fmi2True, -1, 2, i32::MIN];
                 let values: Vec<fmi2Boolean> = items
                     .iter()
                     .map(|(_, b)| table[*b as usize % table.len()])
                     .collect();
-                let hints = self.vr_hints(&resolved);
-                let n = refs.len();
-                let vr_ptr = if *null == 1 && n > 0 {
-                    ptr::null()
-                } else {
-                    refs.as_ptr()
-                };
-                let val_ptr = if *null == 2 && n > 0 {
-                    ptr::null()
-                } else {
-                    values.as_ptr()
-                };
+                let n = vrs.len();
+                let vr_ptr = array(&vrs, *null == 1);
+                let val_ptr = array(&values, *null == 2);
                 self.call(*inst, Call::SetBoolean, &hints, None, |c| {
                     // SAFETY: arrays of `n` or NULL.
                     unsafe { fmi2SetBoolean(c, vr_ptr, n, val_ptr) }
@@ -1805,30 +1791,14 @@ impl Runner {
                 vrs,
                 null,
             } => {
-                let resolved: Vec<(u32, Option<&'static Variable>)> =
-                    vrs.iter().map(|&r| self.var_of(r)).collect();
-                let refs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
-                let hints = self.vr_hints(&resolved);
-                let n = refs.len();
-                let vr_ptr = if *null == 1 && n > 0 {
-                    ptr::null()
-                } else {
-                    refs.as_ptr()
-                };
-                let nul = *null == 2 && n > 0;
+                let Refs { vrs, hints, .. } = self.refs(vrs.iter().copied());
+                let n = vrs.len();
+                let vr_ptr = array(&vrs, *null == 1);
                 let mut ints = vec![0 as fmi2Integer; n];
-                let int_ptr = if nul {
-                    ptr::null_mut()
-                } else {
-                    ints.as_mut_ptr()
-                };
+                let int_ptr = array_mut(&mut ints, *null == 2);
                 let text = CString::new("x").unwrap();
                 let mut strs: Vec<fmi2String> = vec![text.as_ptr(); n];
-                let str_ptr = if nul {
-                    ptr::null_mut()
-                } else {
-                    strs.as_mut_ptr()
-                };
+                let str_ptr = array_mut(&mut strs, *null == 2);
                 let status = match which % 4 {
                     0 => self.call(*inst, Call::GetInteger, &hints, None, |c| {
                         // SAFETY: arrays of `n` or NULL.
@@ -1854,9 +1824,7 @@ impl Runner {
                 }
             }
             Op::SetInputDerivatives { inst, items, null } => {
-                let resolved: Vec<(u32, Option<&'static Variable>)> =
-                    items.iter().map(|(r, _, _)| self.var_of(*r)).collect();
-                let refs: Vec<u32> = resolved.iter().map(|r| r.0).collect();
+                let Refs { vrs, mut hints, .. } = self.refs(items.iter().map(|(r, _, _)| *r));
                 let orders: Vec<fmi2Integer> = items
                     .iter()
                     .map(|(_, o, _)| *o as i8 as fmi2Integer)
@@ -1865,24 +1833,11 @@ impl Runner {
                     .iter()
                     .map(|(_, _, v)| resolve_in(*v, SPECIAL, -3.0, 6.0))
                     .collect();
-                let mut hints = self.vr_hints(&resolved);
                 hints.push("derivative order".into());
-                let n = refs.len();
-                let vr_ptr = if *null == 1 && n > 0 {
-                    ptr::null()
-                } else {
-                    refs.as_ptr()
-                };
-                let ord_ptr = if *null == 2 && n > 0 {
-                    ptr::null()
-                } else {
-                    orders.as_ptr()
-                };
-                let val_ptr = if *null == 3 && n > 0 {
-                    ptr::null()
-                } else {
-                    values.as_ptr()
-                };
+                let n = vrs.len();
+                let vr_ptr = array(&vrs, *null == 1);
+                let ord_ptr = array(&orders, *null == 2);
+                let val_ptr = array(&values, *null == 3);
                 self.call(*inst, Call::SetRealInputDerivatives, &hints, None, |c| {
                     // SAFETY: arrays of `n` or NULL.
                     unsafe { fmi2SetRealInputDerivatives(c, vr_ptr, n, ord_ptr, val_ptr) }
@@ -1894,13 +1849,7 @@ impl Runner {
                 h,
                 no_prior,
             } => {
-                let c = self.component(*inst);
-                let time = if c.is_null() {
-                    0.0
-                } else {
-                    // SAFETY: live instance.
-                    unsafe { (*(c as *const Instance)).core.time }
-                };
+                let time = self.time(*inst).unwrap_or(0.0);
                 let current = match current {
                     Cur::Exact => time,
                     Cur::Offset(v) => time + resolve_in(*v, TIME_OFFSETS, -15.0, 0.0),
@@ -1928,12 +1877,10 @@ impl Runner {
                 let h = hs[*h as usize % hs.len()];
                 let n = (*steps as usize % 16 + 1) * 8;
                 for _ in 0..n {
-                    let c = self.component(*inst);
-                    if c.is_null() {
-                        break;
-                    }
-                    // SAFETY: live instance.
-                    let t = unsafe { (*(c as *const Instance)).core.time };
+                    let t = match self.time(*inst) {
+                        Some(t) => t,
+                        None => break,
+                    };
                     let r = [vr::PLUNGER_S, vr::PLUNGER_V];
                     let sv = [a * (w * t).sin(), a * w * (w * t).cos()];
                     let hints = vec!["plunger.s".to_string(), "plunger.v".to_string()];
@@ -1999,12 +1946,8 @@ impl Runner {
                     if s.is_null() {
                         self.fail("fmi2GetFMUstate OK but NULL".into());
                     }
-                    if !*reuse && !existing.is_null() {
-                        // The slot's old state is kept alive elsewhere: free it now.
-                        let holder = self.component(*inst);
-                        let mut old = existing;
-                        // SAFETY: live state and instance.
-                        assert_eq!(unsafe { fmi2FreeFMUstate(holder, &mut old) }, OK);
+                    if !*reuse {
+                        self.free_replaced(*inst, existing);
                     }
                     if *reuse && !existing.is_null() && s != existing {
                         self.fail("fmi2GetFMUstate did not reuse the state given".into());
@@ -2080,11 +2023,7 @@ impl Runner {
                     _ => n,
                 };
                 let mut bytes = vec![0u8; given.max(1)];
-                let out = if *size == 4 {
-                    ptr::null_mut()
-                } else {
-                    bytes.as_mut_ptr() as *mut fmi2Byte
-                };
+                let out = array_mut(&mut bytes, *size == 4) as *mut fmi2Byte;
                 let hints = vec!["size".to_string()];
                 let status = self.call(*inst, Call::SerializeFMUstate, &hints, None, |c| {
                     // SAFETY: a buffer of at least `given` bytes, or NULL.
@@ -2114,11 +2053,7 @@ impl Runner {
                 mutate(&mut bytes, *mutation);
                 let k = *slot as usize % STATE_SLOTS;
                 let mut s: fmi2FMUstate = ptr::null_mut();
-                let data = if mutation.kind == 8 && !bytes.is_empty() {
-                    ptr::null()
-                } else {
-                    bytes.as_ptr() as *const fmi2Byte
-                };
+                let data = array(&bytes, mutation.kind == 8) as *const fmi2Byte;
                 let out: *mut fmi2FMUstate = if mutation.kind == 9 {
                     ptr::null_mut()
                 } else {
@@ -2138,13 +2073,7 @@ impl Runner {
                     if s.is_null() {
                         self.fail("fmi2DeSerializeFMUstate OK but NULL".into());
                     }
-                    let old = self.states[k];
-                    if !old.is_null() {
-                        let holder = self.component(*inst);
-                        let mut old = old;
-                        // SAFETY: live state and instance.
-                        assert_eq!(unsafe { fmi2FreeFMUstate(holder, &mut old) }, OK);
-                    }
+                    self.free_replaced(*inst, self.states[k]);
                     self.states[k] = s;
                 } else {
                     if !s.is_null() {
@@ -2169,13 +2098,7 @@ impl Runner {
                 let mut i: fmi2Integer = 0;
                 let mut b: fmi2Boolean = 7;
                 let mut s: fmi2String = ptr::null();
-                let c = self.component(*inst);
-                let time = if c.is_null() {
-                    f64::NAN
-                } else {
-                    // SAFETY: live instance.
-                    unsafe { (*(c as *const Instance)).core.time }
-                };
+                let time = self.time(*inst).unwrap_or(f64::NAN);
                 macro_rules! out {
                     ($v:expr) => {
                         if nul {
@@ -2298,7 +2221,7 @@ impl Runner {
         let c = self.component(inst);
         if trace() && !c.is_null() {
             // SAFETY: live instance.
-            let core = unsafe { &(*(c as *const Instance)).core };
+            let core = unsafe { &instance_of(c).core };
             eprintln!(
                 "trace: fmi2DoStep({:e}, {:e}) state {} inputs {:?} acceleration {:?} params {:?} experiment {:?}",
                 current, h, core.state.name(), core.inputs, core.acceleration, core.params, core.experiment
@@ -2310,8 +2233,7 @@ impl Runner {
         });
         if status <= WARNING {
             self.tally.steps += 1;
-            // SAFETY: live instance.
-            let now = unsafe { (*(c as *const Instance)).core.time };
+            let now = self.time(inst).expect("a live instance");
             if now.to_bits() != (current + h).to_bits() {
                 self.fail(format!(
                     "fmi2DoStep({}, {}) OK but the time is {}, not {}",

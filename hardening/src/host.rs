@@ -136,12 +136,21 @@ pub fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
     }
 }
 
+/// The live instance `c` itself (read-only).
+///
+/// # Safety
+/// `c` must be a live instance of this FMU with no call on it in progress while the
+/// reference is used.
+pub unsafe fn instance_of<'a>(c: fmi2Component) -> &'a Instance {
+    &*(c as *const Instance)
+}
+
 /// The actual state of the live instance `c`.
 ///
 /// # Safety
 /// `c` must be a live instance of this FMU with no call on it in progress.
 pub unsafe fn state_of(c: fmi2Component) -> State {
-    (*(c as *const Instance)).state()
+    instance_of(c).state()
 }
 
 /// Value references of every variable of type Real, in table order (parameters included,
@@ -214,7 +223,7 @@ impl Fmu {
     /// The instance itself (read-only).
     pub fn instance(&self) -> &Instance {
         // SAFETY: live instance; no call on it while the reference is used.
-        unsafe { &*(self.c as *const Instance) }
+        unsafe { instance_of(self.c) }
     }
 
     /// `fmi2SetReal`.

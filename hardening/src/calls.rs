@@ -2335,6 +2335,15 @@ fn trace() -> bool {
     *TRACE.get_or_init(|| std::env::var_os("HARDENING_TRACE").is_some())
 }
 
+/// The description a panic (an invariant violation) carries, for a test's failure message.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_default()
+}
+
 /// Decodes and runs `data` with every step size.
 pub fn run_bytes(data: &[u8]) -> Tally {
     Runner::new().run(&decode(data))

@@ -301,6 +301,27 @@ pub struct SoakReport {
     pub hash: u64,
 }
 
+impl SoakReport {
+    /// Everything measured, on one line.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} steps, {} s simulated in {:.1} s; rss first {} kB last {} kB max {} kB; reference peak force {:.6} N, max drift over {} cycles {:.3e}; {} splits, identical {}; hash {:016x}",
+            self.steps,
+            self.simulated,
+            self.wall,
+            self.rss_first_kb,
+            self.rss_last_kb,
+            self.rss_max_kb,
+            self.reference_peak,
+            self.cycles,
+            self.max_drift,
+            self.splits,
+            self.split_identical,
+            self.hash
+        )
+    }
+}
+
 /// Runs the baseline case for `seconds` of simulated time at communication step `h`; with
 /// `split_mean` = `Some(n)` a second instance runs in lockstep and is, at pseudo-random
 /// points about every `n` steps, saved, serialized, freed and deserialized into a new

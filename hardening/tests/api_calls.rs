@@ -174,14 +174,11 @@ fn random_call_sequences_keep_every_invariant() {
         match result {
             Ok(t) => *total.borrow_mut() += t,
             Err(e) => {
-                let what = e
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
                 return Err(TestCaseError::fail(format!(
                     "{}\nops: {:?}\nbytes (commit as fuzz/regressions/api_calls/<name>): {:02x?}",
-                    what, ops, bytes
+                    calls::panic_message(&*e),
+                    ops,
+                    bytes
                 )));
             }
         }

@@ -48,15 +48,10 @@ fn replay(dir: &Path) -> (usize, Tally) {
         match result {
             Ok(t) => total += t,
             Err(e) => {
-                let what = e
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
                 panic!(
                     "{}: {}\nops: {:?}",
                     path.display(),
-                    what,
+                    calls::panic_message(&*e),
                     calls::decode(&data)
                 );
             }
@@ -130,6 +125,40 @@ fn init(inst: u8) -> Vec<Op> {
     ]
 }
 
+/// `fmi2GetFMUstate` into slot `slot`, as a new state.
+fn save(inst: u8, slot: u8) -> Op {
+    Op::GetState {
+        inst,
+        slot,
+        reuse: false,
+    }
+}
+
+/// No damage.
+const INTACT: Mutation = Mutation {
+    kind: 0,
+    at: 0,
+    byte: 0,
+};
+
+/// The state of slot `from` serialized into buffer 0 and read back intact into slot `to`.
+fn through_bytes(inst: u8, from: u8, to: u8) -> [Op; 2] {
+    [
+        Op::Serialize {
+            inst,
+            slot: from,
+            buf: 0,
+            size: 0,
+        },
+        Op::Deserialize {
+            inst,
+            buf: 0,
+            mutation: INTACT,
+            slot: to,
+        },
+    ]
+}
+
 fn drive(inst: u8, steps: u8, amp: u8, freq: u8) -> Op {
     Op::Drive {
         inst,
@@ -165,28 +194,9 @@ fn seeds() -> Vec<(&'static str, Vec<Op>)> {
 
     let mut states = init(A);
     states.push(drive(A, 10, 1, 2));
-    states.push(Op::GetState {
-        inst: A,
-        slot: 0,
-        reuse: false,
-    });
+    states.push(save(A, 0));
     states.push(drive(A, 10, 1, 2));
-    states.push(Op::Serialize {
-        inst: A,
-        slot: 0,
-        buf: 0,
-        size: 0,
-    });
-    states.push(Op::Deserialize {
-        inst: A,
-        buf: 0,
-        mutation: Mutation {
-            kind: 0,
-            at: 0,
-            byte: 0,
-        },
-        slot: 1,
-    });
+    states.extend(through_bytes(A, 0, 1));
     states.push(Op::SetState {
         inst: A,
         slot: 1,
@@ -203,11 +213,7 @@ fn seeds() -> Vec<(&'static str, Vec<Op>)> {
 
     let mut corrupt = init(A);
     corrupt.push(drive(A, 4, 0, 0));
-    corrupt.push(Op::GetState {
-        inst: A,
-        slot: 0,
-        reuse: false,
-    });
+    corrupt.push(save(A, 0));
     corrupt.push(Op::Serialize {
         inst: A,
         slot: 0,
@@ -373,11 +379,7 @@ fn seeds() -> Vec<(&'static str, Vec<Op>)> {
     let mut two = init(A);
     two.extend(init(B));
     two.push(drive(A, 5, 0, 1));
-    two.push(Op::GetState {
-        inst: A,
-        slot: 0,
-        reuse: false,
-    });
+    two.push(save(A, 0));
     two.push(Op::SetState {
         inst: B,
         slot: 0,
@@ -435,27 +437,8 @@ fn regressions() -> Vec<(&'static str, Vec<Op>)> {
             no_prior: false,
         });
     }
-    range.push(Op::GetState {
-        inst: A,
-        slot: 0,
-        reuse: false,
-    });
-    range.push(Op::Serialize {
-        inst: A,
-        slot: 0,
-        buf: 0,
-        size: 0,
-    });
-    range.push(Op::Deserialize {
-        inst: A,
-        buf: 0,
-        mutation: Mutation {
-            kind: 0,
-            at: 0,
-            byte: 0,
-        },
-        slot: 1,
-    });
+    range.push(save(A, 0));
+    range.extend(through_bytes(A, 0, 1));
     vec![
         ("huge-step-at-rest", huge),
         ("stroke-leaves-its-range", range),

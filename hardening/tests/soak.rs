@@ -12,20 +12,7 @@ use tensioner_hardening::scenario::{short, soak};
 fn quick_soak_memory_flat_no_drift_split_identical() {
     let seconds = if short() { 0.2 } else { 10.0 };
     let r = soak(seconds, 1e-5, Some(20_000), seconds / 5.0, |_| {});
-    eprintln!(
-        "quick soak: {} steps ({} s simulated) in {:.1} s; rss {} -> {} kB (max {}); peak force {:.6} N, max drift over {} cycles {:.3e}; {} checkpoints, bit-identical {}",
-        r.steps,
-        r.simulated,
-        r.wall,
-        r.rss_first_kb,
-        r.rss_last_kb,
-        r.rss_max_kb,
-        r.reference_peak,
-        r.cycles,
-        r.max_drift,
-        r.splits,
-        r.split_identical
-    );
+    eprintln!("quick soak: {}", r.summary());
     assert!(r.split_identical);
     assert!(r.splits >= if short() { 0 } else { 20 }, "{}", r.splits);
     // Memory: no growth beyond allocator noise while running (not under memcheck, whose own

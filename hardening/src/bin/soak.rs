@@ -50,19 +50,5 @@ fn main() {
             r.simulated, r.wall, r.rss_last_kb, r.rss_max_kb, r.cycles, r.max_drift, r.splits
         );
     });
-    println!(
-        "done: {} steps, {} s simulated in {:.1} s; rss first {} kB last {} kB max {} kB; reference peak force {:.6} N, max drift over {} cycles {:.3e}; {} splits, identical {}; hash {:016x}",
-        r.steps,
-        r.simulated,
-        r.wall,
-        r.rss_first_kb,
-        r.rss_last_kb,
-        r.rss_max_kb,
-        r.reference_peak,
-        r.cycles,
-        r.max_drift,
-        r.splits,
-        r.split_identical,
-        r.hash
-    );
+    println!("done: {}", r.summary());
 }

@@ -114,21 +114,13 @@ type FixedLogger = unsafe extern "C" fn(
     fmi2String,
 );
 
-type VariadicLogger = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    ...
-);
-
 /// Callbacks logging into `recorder` (which must outlive every instance made with them).
 pub fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
     // SAFETY: see the module docs (same calling convention for the arguments passed).
-    let logger = unsafe { std::mem::transmute::<FixedLogger, VariadicLogger>(record) };
+    let logger =
+        unsafe { std::mem::transmute::<Option<FixedLogger>, fmi2CallbackLogger>(Some(record)) };
     fmi2CallbackFunctions {
-        logger: Some(logger),
+        logger,
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,

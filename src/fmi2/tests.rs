@@ -78,21 +78,10 @@ type FixedLogger = unsafe extern "C" fn(
 
 fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
     // SAFETY: see the module docs (same calling convention for the arguments passed).
-    let logger = unsafe {
-        std::mem::transmute::<
-            FixedLogger,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(record)
-    };
+    let logger =
+        unsafe { std::mem::transmute::<Option<FixedLogger>, fmi2CallbackLogger>(Some(record)) };
     fmi2CallbackFunctions {
-        logger: Some(logger),
+        logger,
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,

@@ -94,7 +94,7 @@
   <DefaultExperiment
       startTime="0"
       stopTime="0.1"
-      tolerance="1e-6"
+      tolerance="0.0001"
       stepSize="1e-5"/>
   <ModelVariables>
     <ScalarVariable name="plunger.s" valueReference="1" description="Plunger stroke into the housing from the installed position (compression positive), -X_p of Eq. (18)" causality="input" variability="continuous">

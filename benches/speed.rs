@@ -1,7 +1,8 @@
 //! Speed of the library: the baseline case to periodic steady state, all paper cases, a long
 //! run's memory, and the SciPy (LSODA) peer of `benches/scipy_peer.py` side by side.
 //!
-//! `cargo bench --bench speed` (add `-- --long-seconds 3600` for the one-hour soak). The peer
+//! `cargo bench --bench speed` (add `-- --long-seconds 3600` for the one-hour soak, or
+//! `-- --co-simulation-only` for the FMU-style stepping table alone). The peer
 //! runs with the Python given in `PEER_PYTHON`, else `tests/fmpy/.venv/bin/python`, else
 //! `python3`; it needs numpy and scipy and is skipped, with a message, without them.
 
@@ -41,6 +42,10 @@ fn main() {
         .unwrap_or(60.0);
     let params = Params::default();
     let settings = RigSettings::default();
+    if std::env::args().any(|a| a == "--co-simulation-only") {
+        co_simulation_table(&params);
+        return;
+    }
 
     // 1. Baseline to periodic steady state.
     let mut times = Vec::new();
@@ -156,7 +161,10 @@ fn main() {
         rss_kib()
     );
 
-    // 4. SciPy peer, same equations, same parameters, same number of cycles.
+    // 4. Co-simulation stepping as the FMU does it (in process, no importer).
+    co_simulation_table(&params);
+
+    // 5. SciPy peer, same equations, same parameters, same number of cycles.
     let t_min = times.iter().cloned().fold(f64::INFINITY, f64::min);
     scipy_peer(
         root,
@@ -166,6 +174,97 @@ fn main() {
         reference.metrics.peak_force,
         err,
     );
+}
+
+/// Co-simulation stepping as the FMU does it (in process, no importer): the inputs of every
+/// communication step as a straight line s0 + v0 tau, at two communication steps and four
+/// tolerances, against a tight-tolerance run of the same inputs.
+fn co_simulation_table(params: &Params) {
+    println!("co-simulation in process (1 s of the baseline sine, inputs linear in each step):");
+    for &h in &[1e-5, 1e-4] {
+        let reference = co_simulation(params, h, 1e-10);
+        for &rtol in &[1e-3, 1e-4, 1e-5, 1e-6] {
+            let c = co_simulation(params, h, rtol);
+            // Largest deviation over the last cycle, relative to the peak (force) or to the
+            // supply pressure (pressure: its trough matters, not its peak).
+            let (mut df, mut dp) = (0.0f64, 0.0f64);
+            for (a, b) in c.last_cycle.iter().zip(&reference.last_cycle) {
+                df = df.max((a.0 - b.0).abs() / reference.peak);
+                dp = dp.max((a.1 - b.1).abs() / baseline().supply_p);
+            }
+            println!(
+                "  step {:e} s, rtol {:e}: {:.3} us per step; per step {:.2} integrator steps, {:.2} rejected, {:.1} RHS; peak force {:.3} N; against rtol 1e-10: peak {:.1e}, force {:.1e} of the peak, pressure {:.1e} of the supply",
+                h,
+                rtol,
+                c.wall_per_step * 1e6,
+                c.steps,
+                c.rejected,
+                c.rhs,
+                c.peak,
+                (c.peak - reference.peak).abs() / reference.peak,
+                df,
+                dp
+            );
+        }
+    }
+}
+
+/// Integrator work and result of one co-simulation run.
+struct CoSim {
+    wall_per_step: f64,
+    steps: f64,
+    rejected: f64,
+    rhs: f64,
+    peak: f64,
+    /// Force and pressure at the communication points of the last cycle.
+    last_cycle: Vec<(f64, f64)>,
+}
+
+/// One second of the baseline sine fed as the FMU receives it: the stroke and velocity at each
+/// communication point, linear within the step (no input derivatives). Returns the work per
+/// communication step and the peak force of the last cycle.
+fn co_simulation(params: &Params, h: f64, rtol: f64) -> CoSim {
+    let omega = 2.0 * PI * 100.0;
+    let amplitude = 0.2e-3;
+    let motion = |t: f64| {
+        (
+            amplitude * (omega * t).sin(),
+            amplitude * omega * (omega * t).cos(),
+        )
+    };
+    let line = |t0: f64, (s0, v0): (f64, f64)| Excitation::Polynomial {
+        t0,
+        s0,
+        v0,
+        a0: 0.0,
+    };
+    let mut sim = Simulation::new(params, baseline(), line(0.0, motion(0.0)), 0.0, rtol).unwrap();
+    let n = (1.0 / h).round() as usize;
+    let last_cycle = n - (0.01 / h).round() as usize;
+    let mut peak = f64::NEG_INFINITY;
+    let mut trace = Vec::with_capacity(n - last_cycle);
+    let started = Instant::now();
+    for k in 0..n {
+        let t = k as f64 * h;
+        sim.set_excitation(line(t, motion(t)));
+        sim.advance_to((k + 1) as f64 * h).unwrap();
+        let out = sim.outputs();
+        if k >= last_cycle {
+            peak = peak.max(out.force);
+            trace.push((out.force, out.pressure));
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let st = sim.stats();
+    let per = |x: u64| x as f64 / n as f64;
+    CoSim {
+        wall_per_step: wall / n as f64,
+        steps: per(st.steps),
+        rejected: per(st.rejected),
+        rhs: per(st.rhs_evals),
+        peak,
+        last_cycle: trace,
+    }
 }
 
 fn peer_python(root: &Path) -> PathBuf {

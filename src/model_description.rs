@@ -135,8 +135,14 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 pub const DEFAULT_START_TIME: f64 = 0.0;
 /// Default stop time (s).
 pub const DEFAULT_STOP_TIME: f64 = 0.1;
-/// Default relative tolerance of the internal integrator.
-pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+/// Default relative tolerance of the FMU's integrator (when `fmi2SetupExperiment` defines
+/// none), and the `DefaultExperiment`'s. Looser than the rig's
+/// [`crate::simulation::DEFAULT_TOLERANCE`] because a co-simulation's error is dominated by
+/// the inputs held linear over each communication step: with the baseline sine at 1e-4 s
+/// steps that is ~2e-3 of the stroke amplitude, while this tolerance keeps the force within
+/// 3e-5 of its peak of a 1e-10 run with the same inputs, at a third of the cost of 1e-6
+/// (`cargo bench --bench speed -- --co-simulation-only`; docs/solver.md).
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 /// Default communication step (s): 1000 steps per cycle at 100 Hz.
 pub const DEFAULT_STEP_SIZE: f64 = 1e-5;
 

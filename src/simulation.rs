@@ -149,6 +149,10 @@ impl Simulation {
     /// Changes supply pressure and temperature; coefficients are recomputed only when the
     /// temperature changed.
     pub fn set_operating(&mut self, operating: Operating) -> Result<(), ParamError> {
+        if operating == self.operating {
+            // Checked when it was set; an FMU hands the operating point over at every step.
+            return Ok(());
+        }
         check_operating(&operating)?;
         if operating.temperature != self.operating.temperature {
             self.system.coef = Coefficients::new(&self.params, operating.temperature);
@@ -160,6 +164,9 @@ impl Simulation {
 
     /// Changes the prescribed plunger motion from now on.
     pub fn set_excitation(&mut self, excitation: Excitation) {
+        if excitation != self.system.excitation {
+            self.solver.mark_discontinuity();
+        }
         self.system.excitation = excitation;
     }
 

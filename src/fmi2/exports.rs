@@ -396,7 +396,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 /// Tolerance (the integrator's relative tolerance, default
-/// [`crate::simulation::DEFAULT_TOLERANCE`]), start time and stop time (checked by every
+/// [`crate::model_description::DEFAULT_TOLERANCE`]), start time and stop time (checked by every
 /// step). Only in `instantiated`.
 ///
 /// # Safety

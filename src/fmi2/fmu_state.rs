@@ -29,7 +29,8 @@ use serde::{Deserialize, Serialize};
 /// First bytes of every serialized state of this FMU.
 pub const MAGIC: [u8; 8] = *b"HTFMUST\0";
 /// Version of the layout and payload; bump it when either changes.
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: the integrator remembers the first step after an input jump (`Rodas4::mark_discontinuity`).
+pub const FORMAT_VERSION: u32 = 2;
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 20;
 

@@ -31,7 +31,8 @@ use super::state::{self, State};
 use super::types::{fmi2Boolean, fmi2False, fmi2Status, fmi2True};
 use super::validity::Validity;
 use crate::model::{chamber, plunger, BallMode, Excitation, Operating, Outputs};
-use crate::simulation::{Simulation, DEFAULT_TOLERANCE};
+use crate::model_description::DEFAULT_TOLERANCE;
+use crate::simulation::Simulation;
 use crate::solver::StepOutcome;
 use crate::variables::{self, vr, Causality, Params, VarType, Variable};
 use serde::{Deserialize, Serialize};
@@ -476,7 +477,9 @@ impl Instance {
     /// `fmi2SetReal`: Real parameters (before the run) and inputs, each range-checked; all
     /// or nothing.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        let mut params = self.core.params.clone();
+        // The parameters are copied only when a parameter is set: a host sets the inputs at
+        // every step, and the copy was a tenth of a step's cost.
+        let mut new_params: Option<Params> = None;
         let mut inputs = self.core.inputs;
         let mut stroke_set = false;
         for (&r, &value) in vrs.iter().zip(values) {
@@ -485,7 +488,10 @@ impl Instance {
                 Causality::Parameter => {
                     self.parameter_settable(var)?;
                     variable_of_type(r, VarType::Real)?;
-                    params.set(r, value).map_err(|e| e.to_string())?;
+                    new_params
+                        .get_or_insert_with(|| self.core.params.clone())
+                        .set(r, value)
+                        .map_err(|e| e.to_string())?;
                 }
                 Causality::Input => {
                     var.range
@@ -500,9 +506,15 @@ impl Instance {
             }
         }
         if stroke_set {
-            check_volume(&params, inputs.s)?;
+            check_volume(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)?;
         }
-        self.commit(params, inputs);
+        match new_params {
+            Some(params) => self.commit(params, inputs),
+            None => {
+                self.core.inputs = inputs;
+                self.core.outputs = None;
+            }
+        }
         Ok(())
     }
 

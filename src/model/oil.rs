@@ -123,6 +123,12 @@ impl Mixture {
     /// [`Mixture::stiffness`] with `ln p` supplied by the caller.
     pub fn stiffness_ln(&self, p: f64, ln_p: f64) -> Stiffness {
         let (v_oil, v_air, e_oil) = self.volumes(p, ln_p);
+        self.stiffness_of(p, v_oil, v_air, e_oil)
+    }
+
+    /// [`Mixture::stiffness`] from the oil and air volumes (per unit reference volume of
+    /// mixture) and the oil bulk modulus at `p`, for callers that have them already.
+    pub fn stiffness_of(&self, p: f64, v_oil: f64, v_air: f64, e_oil: f64) -> Stiffness {
         let vm = v_oil + v_air;
         // Compliance terms a = V_oil/E_oil, b = V_air/(kappa p): 1/E = (a + b)/V.
         let a = v_oil / e_oil;

@@ -273,6 +273,12 @@ struct AirTerms {
     dvm_dr: f64,
     /// Volume at `p` of a unit reference volume of air.
     va1: f64,
+    /// Volume at `p` of a unit reference volume of oil.
+    vo1: f64,
+    /// Oil bulk modulus at `p`.
+    e_oil: f64,
+    /// Free-air fraction, not below zero.
+    r: f64,
     /// Kinetic rate of the free air (release or absorption), with slopes.
     rate: super::air::Rate,
     /// Excess free air over the supply's, `r - r_s`.
@@ -350,6 +356,9 @@ impl Tensioner {
             p_dvm_dp: -compliance,
             dvm_dr: va1 - vo1,
             va1,
+            vo1,
+            e_oil,
+            r,
             rate,
             excess,
         }
@@ -364,9 +373,12 @@ impl Tensioner {
 
     /// The quantities a rig loop records at `(t, y)`: cheaper than [`Tensioner::outputs`].
     pub fn sample(&self, t: f64, y: &State) -> Sample {
+        self.sample_with(t, y, &self.flows(y))
+    }
+
+    fn sample_with(&self, t: f64, y: &State, f: &Flows) -> Sample {
         let c = &self.coef;
         let k = self.excitation.at(t);
-        let f = self.flows(y);
         Sample {
             stroke: k.s,
             velocity: k.v,
@@ -386,8 +398,8 @@ impl Tensioner {
     /// Outputs at `(t, y)`.
     pub fn outputs(&self, t: f64, y: &State) -> Outputs {
         let c = &self.coef;
-        let s = self.sample(t, y);
         let f = self.flows(y);
+        let s = self.sample_with(t, y, &f);
         Outputs {
             force: s.force,
             pressure: s.pressure,
@@ -445,7 +457,9 @@ impl OdeSystem<N> for Tensioner {
         let q = chamber::compression_flow(f.check_valve, f.leakage + f.relief, c.area, k.v);
         let a = self.air_terms(f.p, y);
         let r = y[R];
-        let st = c.mixture.with_air(r).stiffness_ln(f.p, P_REF.ln() + y[Z]);
+        let st = c
+            .mixture
+            .stiffness_of(f.p, (1.0 - a.r) * a.vo1, a.r * a.va1, a.e_oil);
         let g = a.va1 / (a.vm * (1.0 - r));
         let s_flow = q / volume + a.rate.rate * g;
         let dq_dz = f.p * (f.d_check_valve_dp - c.g_leak - f.d_relief_dp);
@@ -471,10 +485,8 @@ impl OdeSystem<N> for Tensioner {
         jac[(Z, X)] = a.over_p / volume * f.d_check_valve_dx;
         // d ln(E/p) / dr of the mixture: d ln vm/dr - d ln(compliance)/dr.
         let dln_over_p_dr = {
-            let m = &c.mixture;
-            let (vo1, va1, e_oil) = m.unit_volumes(f.p, P_REF.ln() + y[Z]);
             let compliance = -a.p_dvm_dp;
-            (va1 - vo1) / a.vm - (va1 / m.kappa - f.p * vo1 / e_oil) / compliance
+            a.dvm_dr / a.vm - (a.va1 / c.mixture.kappa - f.p * a.vo1 / a.e_oil) / compliance
         };
         jac[(Z, R)] = a.over_p * (dln_over_p_dr * s_flow + g * a.rate.d_dr + rate_g * dlng_dr);
         // The motion enters through V(s(t)) and the swept flow A v(t).

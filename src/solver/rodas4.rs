@@ -55,6 +55,11 @@ pub struct Rodas4<const N: usize> {
     h: f64,
     /// Size and error of the last accepted step, for the predictive controller.
     last_accepted: Option<(f64, f64)>,
+    /// The next step starts where the right-hand side jumps in time (new inputs of an FMU).
+    at_discontinuity: bool,
+    /// Step size to try first after a discontinuity: learnt from the last first step after
+    /// one (see [`Rodas4::mark_discontinuity`]).
+    h_discontinuity: Option<f64>,
     stats: Stats,
     dense: Option<Dense<N>>,
 }
@@ -68,6 +73,8 @@ impl<const N: usize> Rodas4<N> {
             t: t0,
             y: y0,
             last_accepted: None,
+            at_discontinuity: false,
+            h_discontinuity: None,
             stats: Stats::default(),
             dense: None,
         }
@@ -88,6 +95,18 @@ impl<const N: usize> Rodas4<N> {
         self.t = t;
         self.y = y;
         self.dense = None;
+    }
+
+    /// Says that the right-hand side jumps at the current time (an FMU's inputs change at every
+    /// communication point: the velocity is piecewise constant). The solution then has a fast
+    /// transient right after this time (the chamber pressure settling to the new flow), which
+    /// the smooth-solution step proposal overrates: the first step after a jump was rejected
+    /// two to four times in a row while the ball was open (docs/solver.md, "Communication
+    /// points"). The first step after a jump therefore starts from the size the error control
+    /// chose for the first step after the previous jump, grown or shrunk by its error as any
+    /// proposal is.
+    pub fn mark_discontinuity(&mut self) {
+        self.at_discontinuity = true;
     }
 
     /// Step size the next step will try.
@@ -166,25 +185,34 @@ impl<const N: usize> Rodas4<N> {
             return Err(SolverError::NonFiniteState { time: t });
         }
 
-        let proposal = self.h.min(self.config.max_step);
-        let mut h = proposal;
+        let first_after_jump = self.at_discontinuity;
+        self.at_discontinuity = false;
+        // The proposal of the smooth steps, and the one for this step.
+        let smooth = self.h.min(self.config.max_step);
+        let mut h = match self.h_discontinuity {
+            Some(hd) if first_after_jump => smooth.min(hd),
+            _ => smooth,
+        };
         let mut rejections = 0u32;
         loop {
             let clipped = h >= remaining;
             if clipped {
                 h = remaining;
+            } else if 2.0 * h > remaining {
+                // Two equal steps to the stop rather than a full one and a sliver.
+                h = 0.5 * remaining;
             }
             let trial = self.trial(sys, &f0, &jac, &ft, h);
             let error = trial.as_ref().map_or(f64::INFINITY, |tr| tr.error);
             if error <= 1.0 {
                 let trial = trial.expect("finite error means a trial");
                 let err = error.max(1e-10);
-                let mut factor = self.config.safety * err.powf(-0.25);
+                let mut factor = self.config.safety / quartic_root(err);
                 // Gustafsson's predictive controller (as in Hairer's rodas.f): when the error
                 // grows from step to step, shrink before a rejection forces it.
                 if let Some((h_acc, err_acc)) = self.last_accepted {
                     let predictive =
-                        self.config.safety * (h / h_acc) * (err_acc / (err * err)).powf(0.25);
+                        self.config.safety * (h / h_acc) * quartic_root(err_acc / (err * err));
                     factor = factor.min(predictive);
                 }
                 self.last_accepted = Some((h, err.max(1e-2)));
@@ -194,9 +222,20 @@ impl<const N: usize> Rodas4<N> {
                     self.config.max_growth
                 });
                 let mut next = h * factor.max(self.config.min_shrink);
-                if clipped {
-                    // A step cut short by the stop time says nothing against the old proposal.
-                    next = next.max(proposal);
+                if first_after_jump {
+                    // What this step's error says of itself, not of the smooth steps after it.
+                    let own = self.config.safety / quartic_root(err);
+                    let own = own.min(if rejections > 0 {
+                        1.0
+                    } else {
+                        self.config.max_growth
+                    });
+                    self.h_discontinuity = Some(h * own.max(self.config.min_shrink));
+                }
+                if clipped || first_after_jump {
+                    // A step cut short by the stop time, or one through the transient after a
+                    // jump, says nothing against the smooth proposal.
+                    next = next.max(smooth);
                 }
                 self.h = next;
                 return Ok(self.accept(sys, &f0, &jac, &ft, h, trial, t_stop, clipped));
@@ -204,7 +243,7 @@ impl<const N: usize> Rodas4<N> {
             rejections += 1;
             self.stats.rejected += 1;
             let factor = if error.is_finite() {
-                (self.config.safety * error.powf(-0.25)).max(self.config.min_shrink)
+                (self.config.safety / quartic_root(error)).max(self.config.min_shrink)
             } else {
                 0.25
             };
@@ -378,6 +417,12 @@ impl<const N: usize> Rodas4<N> {
             dense,
         })
     }
+}
+
+/// `x^(1/4)` for the order-4 step-size controller: two square roots are exact to rounding and
+/// several times cheaper than `powf` (which was 4 % of an FMU step, measured with callgrind).
+fn quartic_root(x: f64) -> f64 {
+    x.sqrt().sqrt()
 }
 
 fn all_finite<const N: usize>(v: &SVector<f64, N>) -> bool {

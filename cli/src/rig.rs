@@ -68,6 +68,7 @@ pub fn table(run: &RigRun) -> String {
         ("unit", Align::Left),
     ]);
     let mut row = |q: &str, v: String, u: &str| t.row(vec![q.into(), v, u.into()]);
+    let range = |lo: f64, hi: f64, digits| format!("{} .. {}", sig(lo, digits), sig(hi, digits));
     row("peak damping force", sig(m.peak_force, 5), "N");
     row("minimum force", sig(m.min_force, 5), "N");
     row(
@@ -87,20 +88,16 @@ pub fn table(run: &RigRun) -> String {
     );
     row(
         "check-valve flow range",
-        format!(
-            "{} .. {}",
-            sig(m.min_check_valve_flow * 1e9, 4),
-            sig(m.peak_check_valve_flow * 1e9, 4)
+        range(
+            m.min_check_valve_flow * 1e9,
+            m.peak_check_valve_flow * 1e9,
+            4,
         ),
         "mm3/s",
     );
     row(
         "ball lift range",
-        format!(
-            "{} .. {}",
-            sig(m.min_ball_lift * 1e3, 3),
-            sig(m.max_ball_lift * 1e3, 3)
-        ),
+        range(m.min_ball_lift * 1e3, m.max_ball_lift * 1e3, 3),
         "mm",
     );
     row("energy per cycle (loop area)", sig(m.energy, 4), "J");

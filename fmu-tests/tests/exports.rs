@@ -11,6 +11,11 @@ use object::read::Object;
 use std::collections::BTreeSet;
 
 /// FMI 2.0.4, section 2.1.1 (common functions) and 4.2 (co-simulation functions).
+///
+/// Written from the standard on purpose, not taken from the crate's own
+/// `hydraulic_tensioner::fmi2::exports::EXPORTED_FUNCTIONS`: the binaries' real export tables
+/// are checked against an independent source, so a function dropped from (or added to) both
+/// the code and the crate's list still fails here.
 const FMI2_CS_FUNCTIONS: &[&str] = &[
     // Inquire platform and version
     "fmi2GetTypesPlatform",

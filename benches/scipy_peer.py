@@ -4,7 +4,8 @@ straightforward way (solve_ivp with LSODA, events restart the integration), to m
 solver against.
 
 Usage: scipy_peer.py PARAMS_JSON --cycles N --rtol R [--rtol R ...] [--reference F]
-Prints one JSON object per tolerance: wall time, RHS evaluations, peak force of the last cycle.
+Prints one JSON object per tolerance: wall time, RHS evaluations, peak force of the last cycle
+and the force at the last cycle's 401 sample times (the rig's loop grid).
 The equations mirror src/model/*.rs; docs/physics.md derives them.
 """
 import argparse
@@ -151,6 +152,7 @@ def run(P, rtol, cycles, samples=400, supply_p=501325.0, temperature=373.15, amp
     t_last = (cycles - 1) * period
     sample_times = t_last + period * np.arange(samples + 1) / samples
     peak = -math.inf
+    loop_force = {}
     start = time.perf_counter()
     while t < t_end * (1 - 1e-14):
         evals = sample_times[(sample_times >= t) & (sample_times <= t_end)]
@@ -160,7 +162,9 @@ def run(P, rtol, cycles, samples=400, supply_p=501325.0, temperature=373.15, amp
         ys = np.asarray(sol.y).reshape(3, -1)
         for ti, yi in zip(sol.t, ys.T):
             if ti >= t_last:
-                peak = max(peak, m.force(ti, yi))
+                f = m.force(ti, yi)
+                peak = max(peak, f)
+                loop_force[int(round((ti - t_last) / period * samples))] = f
         if sol.status == 1:
             index = next(i for i, te in enumerate(sol.t_events) if len(te))
             t = float(sol.t_events[index][0])
@@ -169,8 +173,9 @@ def run(P, rtol, cycles, samples=400, supply_p=501325.0, temperature=373.15, amp
             t, y = t_end, list(ys[:, -1])
         else:
             raise RuntimeError(sol.message)
-    return {"rtol": rtol, "seconds": time.perf_counter() - start, "rhs_evals": m.rhs_evals,
-            "peak_force": peak}
+    seconds = time.perf_counter() - start
+    return {"rtol": rtol, "seconds": seconds, "rhs_evals": m.rhs_evals, "peak_force": peak,
+            "loop_force": [loop_force.get(k, math.nan) for k in range(samples + 1)]}
 
 
 def main():

@@ -164,16 +164,67 @@ fn main() {
     // 4. Co-simulation stepping as the FMU does it (in process, no importer).
     co_simulation_table(&params);
 
-    // 5. SciPy peer, same equations, same parameters, same number of cycles.
-    let t_min = times.iter().cloned().fold(f64::INFINITY, f64::min);
-    scipy_peer(
-        root,
-        &params,
-        r.cycles,
-        t_min,
-        reference.metrics.peak_force,
-        err,
-    );
+    // 5. SciPy peer, same equations, same parameters, same number of cycles; the Rust side
+    //    at three tolerances, each against the cheapest peer run at least as accurate.
+    let reference_loop = loop_forces(&reference);
+    let rust: Vec<Accuracy> = [1e-4, 1e-5, settings.solver_tolerance]
+        .iter()
+        .map(|&tol| {
+            let s = RigSettings {
+                solver_tolerance: tol,
+                ..settings
+            };
+            let mut seconds = f64::INFINITY;
+            let mut last = None;
+            for _ in 0..300 {
+                let t = Instant::now();
+                let r = rig::run(&params, baseline(), &s).expect("baseline runs");
+                seconds = seconds.min(t.elapsed().as_secs_f64());
+                last = Some(r);
+            }
+            let (peak_error, loop_error) = accuracy(&loop_forces(&last.unwrap()), &reference_loop);
+            Accuracy {
+                rtol: tol,
+                seconds,
+                peak_error,
+                loop_error,
+            }
+        })
+        .collect();
+    scipy_peer(root, &params, r.cycles, &rust, &reference_loop);
+}
+
+/// One run's cost and accuracy against a tight-tolerance reference on the loop's sample grid.
+#[derive(Clone, Copy, Debug)]
+struct Accuracy {
+    rtol: f64,
+    /// Fastest wall time (s).
+    seconds: f64,
+    /// Relative error of the peak force over the last cycle's grid.
+    peak_error: f64,
+    /// Largest force error over the grid, relative to the peak.
+    loop_error: f64,
+}
+
+/// The last cycle's force at the loop's sample times.
+fn loop_forces(r: &rig::RigResult) -> Vec<f64> {
+    r.loop_samples.iter().map(|s| s.force).collect()
+}
+
+/// `(peak error, loop error)` of `forces` against `reference` on the same grid (a missing or
+/// non-finite sample counts as infinitely wrong).
+fn accuracy(forces: &[f64], reference: &[f64]) -> (f64, f64) {
+    let max = |v: &[f64]| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let peak = max(reference);
+    if forces.len() != reference.len() || forces.iter().any(|f| !f.is_finite()) {
+        return (f64::INFINITY, f64::INFINITY);
+    }
+    let worst = forces
+        .iter()
+        .zip(reference)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    ((max(forces) - peak).abs() / peak, worst / peak)
 }
 
 /// Co-simulation stepping as the FMU does it (in process, no importer): the inputs of every
@@ -279,13 +330,14 @@ fn peer_python(root: &Path) -> PathBuf {
     }
 }
 
+/// Runs the peer at a range of tolerances and prints, for each Rust run, the speed-up over
+/// the cheapest peer run at least as accurate: over the whole loop, and at the peak alone.
 fn scipy_peer(
     root: &Path,
     params: &Params,
     cycles: usize,
-    t_rust: f64,
-    reference: f64,
-    rust_err: f64,
+    rust: &[Accuracy],
+    reference_loop: &[f64],
 ) {
     let mut json = serde_json::Map::new();
     for v in PARAMETERS {
@@ -297,16 +349,12 @@ fn scipy_peer(
     let out = Command::new(&python)
         .arg(root.join("benches/scipy_peer.py"))
         .arg(&file)
-        .args([
-            "--cycles",
-            &cycles.to_string(),
-            "--reference",
-            &reference.to_string(),
-        ])
-        .args([
-            "--rtol", "1e-5", "--rtol", "3e-6", "--rtol", "1e-6", "--rtol", "3e-7", "--rtol",
-            "1e-7",
-        ])
+        .args(["--cycles", &cycles.to_string()])
+        .args(
+            ["1e-4", "3e-5", "1e-5", "3e-6", "1e-6", "3e-7", "1e-7"]
+                .iter()
+                .flat_map(|r| ["--rtol", r]),
+        )
         .output();
     let _ = std::fs::remove_file(&file);
     let out = match out {
@@ -328,33 +376,53 @@ fn scipy_peer(
         "SciPy peer (solve_ivp LSODA, {} cycles, same equations, fastest of 3 runs):",
         cycles
     );
-    let mut best: Option<f64> = None;
+    let mut peer = Vec::new();
     for line in String::from_utf8_lossy(&out.stdout).lines() {
         let v: serde_json::Value = match serde_json::from_str(line) {
             Ok(v) => v,
             Err(_) => continue,
         };
-        let secs = v["seconds"].as_f64().unwrap_or(f64::NAN);
-        let e = v["relative_error"].as_f64().unwrap_or(f64::NAN);
+        let forces: Vec<f64> = v["loop_force"]
+            .as_array()
+            .map(|a| a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
+            .unwrap_or_default();
+        let (peak_error, loop_error) = accuracy(&forces, reference_loop);
+        let run = Accuracy {
+            rtol: v["rtol"].as_f64().unwrap_or(f64::NAN),
+            seconds: v["seconds"].as_f64().unwrap_or(f64::NAN),
+            peak_error,
+            loop_error,
+        };
         println!(
-            "  rtol {:e}: {:.1} ms, {} RHS evaluations, peak force error {:.2e}",
-            v["rtol"].as_f64().unwrap_or(f64::NAN),
-            secs * 1e3,
+            "  rtol {:e}: {:.1} ms, {} RHS evaluations; force error over the loop {:.2e}, at the peak {:.2e}",
+            run.rtol,
+            run.seconds * 1e3,
             v["rhs_evals"],
-            e
+            run.loop_error,
+            run.peak_error
         );
-        // Same accuracy: the cheapest peer run at least as accurate as the Rust run.
-        if e <= rust_err && best.map_or(true, |b| secs < b) {
-            best = Some(secs);
-        }
+        peer.push(run);
     }
-    match best {
-        Some(b) => println!(
-            "  speed-up at equal or better peer accuracy: {:.0}x (Rust fastest {:.3} ms, peer {:.1} ms)",
-            b / t_rust,
-            t_rust * 1e3,
-            b * 1e3
-        ),
-        None => println!("  no peer run reached the Rust run's accuracy {:.2e}", rust_err),
+    for r in rust {
+        // Same accuracy: the cheapest peer run at least as accurate as the Rust run.
+        let cheapest = |error: fn(&Accuracy) -> f64| {
+            peer.iter()
+                .filter(|p| error(p) <= error(r))
+                .map(|p| p.seconds)
+                .fold(None, |b: Option<f64>, x| Some(b.map_or(x, |b| b.min(x))))
+        };
+        let ratio = |best: Option<f64>| match best {
+            Some(b) => format!("{:.0}x ({:.1} ms)", b / r.seconds, b * 1e3),
+            None => "no peer run as accurate".to_string(),
+        };
+        println!(
+            "  Rust rtol {:e}: fastest {:.3} ms, force error over the loop {:.2e}, at the peak {:.2e}; speed-up over the cheapest peer run as accurate over the loop {}, at the peak {}",
+            r.rtol,
+            r.seconds * 1e3,
+            r.loop_error,
+            r.peak_error,
+            ratio(cheapest(|a| a.loop_error)),
+            ratio(cheapest(|a| a.peak_error))
+        );
     }
 }

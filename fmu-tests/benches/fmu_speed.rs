@@ -11,7 +11,8 @@
 //! instance memory are asserted by the library's test `tests/fmu_memory.rs`.
 
 use fmi::fmi2::instance::{CoSimulation, Common};
-use fmu_tests::{import, initialized, sine};
+use fmu_tests::{import, initialized_with_tolerance, sine};
+use hydraulic_tensioner::model_description::DEFAULT_TOLERANCE;
 use hydraulic_tensioner::variables::vr;
 use std::time::Instant;
 
@@ -36,36 +37,41 @@ fn main() {
         simulated,
         REPEATS
     );
-    for &h in &[1e-5, 1e-4] {
-        let n = (simulated / h).round() as usize;
-        let mut per_step = Vec::with_capacity(REPEATS);
-        let mut peak = 0.0;
-        for rep in 0..REPEATS {
-            let mut inst = initialized(&import, &format!("bench{}", rep), &[]);
-            let mut force = [0.0];
-            let started = Instant::now();
-            let mut last_cycle_peak = f64::NEG_INFINITY;
-            for k in 0..n {
-                let t = k as f64 * h;
-                let (s, v) = sine(AMPLITUDE, FREQUENCY, t);
-                inst.set_real(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v])
-                    .expect("fmi2SetReal");
-                inst.do_step(t, (k + 1) as f64 * h - t, true)
-                    .expect("fmi2DoStep");
-                inst.get_real(&[vr::PLUNGER_F], &mut force)
-                    .expect("fmi2GetReal");
-                if (k + 1) as f64 * h > simulated - 1.0 / FREQUENCY {
-                    last_cycle_peak = f64::max(last_cycle_peak, force[0]);
+    // The FMU's default tolerance, and the rig's tighter one set through fmi2SetupExperiment.
+    for &(tolerance, label) in &[(None, "default"), (Some(1e-6), "set")] {
+        for &h in &[1e-5, 1e-4] {
+            let n = (simulated / h).round() as usize;
+            let mut per_step = Vec::with_capacity(REPEATS);
+            let mut peak = 0.0;
+            for rep in 0..REPEATS {
+                let mut inst =
+                    initialized_with_tolerance(&import, &format!("bench{}", rep), &[], tolerance);
+                let mut force = [0.0];
+                let started = Instant::now();
+                let mut last_cycle_peak = f64::NEG_INFINITY;
+                for k in 0..n {
+                    let t = k as f64 * h;
+                    let (s, v) = sine(AMPLITUDE, FREQUENCY, t);
+                    inst.set_real(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v])
+                        .expect("fmi2SetReal");
+                    inst.do_step(t, (k + 1) as f64 * h - t, true)
+                        .expect("fmi2DoStep");
+                    inst.get_real(&[vr::PLUNGER_F], &mut force)
+                        .expect("fmi2GetReal");
+                    if (k + 1) as f64 * h > simulated - 1.0 / FREQUENCY {
+                        last_cycle_peak = f64::max(last_cycle_peak, force[0]);
+                    }
                 }
+                per_step.push(started.elapsed().as_secs_f64() / n as f64);
+                peak = last_cycle_peak;
+                Common::terminate(&mut inst).expect("fmi2Terminate");
             }
-            per_step.push(started.elapsed().as_secs_f64() / n as f64);
-            peak = last_cycle_peak;
-            Common::terminate(&mut inst).expect("fmi2Terminate");
-        }
-        per_step.sort_by(|a, b| a.partial_cmp(b).expect("finite times"));
-        let median = per_step[REPEATS / 2];
-        println!(
-            "  step {:e} s: {} steps, {:.3} us per step (set + doStep + get; min {:.3}, max {:.3}), real-time factor {:.1}, peak force of the last cycle {:.1} N",
+            per_step.sort_by(|a, b| a.partial_cmp(b).expect("finite times"));
+            let median = per_step[REPEATS / 2];
+            println!(
+            "  tolerance {:e} ({}), step {:e} s: {} steps, {:.3} us per step (set + doStep + get; min {:.3}, max {:.3}), real-time factor {:.1}, peak force of the last cycle {:.1} N",
+            tolerance.unwrap_or(DEFAULT_TOLERANCE),
+            label,
             h,
             n,
             median * 1e6,
@@ -74,5 +80,6 @@ fn main() {
             h / median,
             peak
         );
+        }
     }
 }

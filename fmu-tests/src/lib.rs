@@ -67,6 +67,17 @@ pub fn vr_of(name: &str) -> u32 {
 /// A co-simulation instance with `parameters` set, initialized at t = 0 with the plunger at
 /// rest, ready for `do_step`. Logging is on so that error messages reach [`messages`].
 pub fn initialized(import: &Fmi2Import, name: &str, parameters: &[(&str, f64)]) -> InstanceCS {
+    initialized_with_tolerance(import, name, parameters, None)
+}
+
+/// [`initialized`] with the integrator's relative tolerance passed to `fmi2SetupExperiment`
+/// (`None`: the FMU's default).
+pub fn initialized_with_tolerance(
+    import: &Fmi2Import,
+    name: &str,
+    parameters: &[(&str, f64)],
+    tolerance: Option<f64>,
+) -> InstanceCS {
     let mut inst = import
         .instantiate_cs(name, false, true)
         .expect("fmi2Instantiate");
@@ -75,7 +86,7 @@ pub fn initialized(import: &Fmi2Import, name: &str, parameters: &[(&str, f64)]) 
             .unwrap_or_else(|e| panic!("setting {} = {}: {:?}", n, value, e));
     }
     // `Common::` because `FmiInstance` has methods of the same names with other arguments.
-    Common::setup_experiment(&mut inst, None, 0.0, None).expect("fmi2SetupExperiment");
+    Common::setup_experiment(&mut inst, tolerance, 0.0, None).expect("fmi2SetupExperiment");
     Common::enter_initialization_mode(&mut inst).expect("fmi2EnterInitializationMode");
     Common::exit_initialization_mode(&mut inst).expect("fmi2ExitInitializationMode");
     inst

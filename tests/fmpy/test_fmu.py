@@ -30,8 +30,8 @@ STEPS = (1e-6, 1e-5, 1e-4)
 STEP_CYCLES = 4
 
 # Peak force over the last period, relative to the 1e-6 s result. Measured (fmpy 0.3.32,
-# this FMU): 1.5e-5 at 1e-5 s, 1.1e-5 at 1e-4 s, the level of the integrator's tolerance
-# (1e-6 on the log pressure) and of sampling the peak at 100 points per cycle. 2e-4 leaves
+# this FMU, its default tolerance 1e-4): 1.5e-5 at 1e-5 s, 1.1e-5 at 1e-4 s (the same with
+# tolerance 1e-6), the level of sampling the peak at 100 points per cycle. 2e-4 leaves
 # a factor > 10 for model changes and stays 25 times below the 0.5 % asked of the FMU
 # against the rig.
 PEAK_STEP_TOLERANCE = 2e-4

@@ -772,8 +772,10 @@ fn serialized_states_round_trip_bit_for_bit_and_bad_bytes_are_refused() {
     magic[0] ^= 0xff;
     cases.push((magic, "magic"));
     let mut version = bytes.clone();
-    version[8] = 2;
-    cases.push((version, "format version 2"));
+    let next_version = super::fmu_state::FORMAT_VERSION + 1;
+    version[8..12].copy_from_slice(&next_version.to_le_bytes());
+    let version_text = format!("format version {}", next_version);
+    cases.push((version, &version_text));
     cases.push((bytes[..bytes.len() - 1].to_vec(), "announces"));
     let mut padded = bytes.clone();
     padded.push(b' ');

@@ -99,13 +99,13 @@ fn run_case(case: &Case, cycles: f64) -> Outcome {
             .unwrap_or_else(|(s, m)| panic!("{}: step {}: {:?} {}", label, k, s, m));
         check_row(&label, k, &row);
         peaks.include(&row);
-        let stats = fmu.instance().core.simulation.as_ref().unwrap().stats();
+        let stats = fmu.instance().integrator_stats().unwrap();
         let work = stats.steps + stats.rejected;
         max_work = max_work.max(work - last_work);
         last_work = work;
     }
     let warnings = warnings_once(&label, &fmu);
-    let stats = fmu.instance().core.simulation.as_ref().unwrap().stats();
+    let stats = fmu.instance().integrator_stats().unwrap();
     Outcome {
         label,
         peaks,

@@ -118,15 +118,7 @@ fn instance_fits_its_budget_and_steps_do_not_allocate() {
 
     let outputs: Vec<u32> = OUTPUTS.iter().map(|v| v.vr).collect();
     let mut values = vec![0.0; outputs.len()];
-    let events = |fmu: &Fmu| {
-        fmu.instance()
-            .core
-            .simulation
-            .as_ref()
-            .unwrap()
-            .stats()
-            .events
-    };
+    let events = |fmu: &Fmu| fmu.instance().integrator_stats().unwrap().events;
     let mut steps = |ks: std::ops::Range<usize>, h: f64| {
         counted(|| {
             for k in ks {

@@ -294,6 +294,11 @@ pub struct Instance {
 }
 
 impl Instance {
+    /// The integrator's work so far (`None` before initialization).
+    pub fn integrator_stats(&self) -> Option<crate::solver::Stats> {
+        self.core.simulation.as_ref().map(Simulation::stats)
+    }
+
     /// A new instance in state `instantiated` with the start values.
     pub fn new(logger: Logger) -> Self {
         Instance {

@@ -657,13 +657,7 @@ fn experiment_setup_is_checked_and_honoured() {
         assert_eq!(fmu.enter(), OK);
         assert_eq!(fmu.exit(), OK);
         drive(&fmu, 0, 200);
-        fmu.instance()
-            .core
-            .simulation
-            .as_ref()
-            .unwrap()
-            .stats()
-            .steps
+        fmu.instance().integrator_stats().unwrap().steps
     };
     let (loose, tight) = (work(1e-3), work(1e-9));
     assert!(loose < tight, "{} vs {}", loose, tight);
@@ -700,7 +694,7 @@ fn full_run_matches_the_rig() {
         n,
         elapsed,
         elapsed.as_secs_f64() * 1e6 / n as f64,
-        fmu.instance().core.simulation.as_ref().unwrap().stats().steps
+        fmu.instance().integrator_stats().unwrap().steps
     );
     assert!(rel < 5e-3, "FMU {} N vs rig {} N", fmu_peak, rig_peak);
     // Time followed the importer's grid exactly.
@@ -1108,7 +1102,7 @@ fn per_step_cost() {
     let started = std::time::Instant::now();
     drive(&fmu, 1000, n);
     let elapsed = started.elapsed();
-    let stats = fmu.instance().core.simulation.as_ref().unwrap().stats();
+    let stats = fmu.instance().integrator_stats().unwrap();
     eprintln!(
         "{} steps of {} s: {:.3} us per set+doStep+get, {} integrator steps in total",
         n,

@@ -3,7 +3,9 @@
 #
 #   1. cargo fmt --check, cargo clippy -D warnings (whole workspace, all targets)
 #   2. cargo test (whole workspace but fmu-tests, which needs the packed FMU); the hardening
-#      suite in release; 60 s of libFuzzer on the C API under ASan/LSan (scripts/fuzz.sh)
+#      suite in release; the quick memcheck of the C API tests and the hardening suite on
+#      those release binaries (scripts/valgrind.sh --quick, ~2 min); 60 s of libFuzzer on the
+#      C API under ASan/LSan (scripts/fuzz.sh)
 #   3. the FMU crate built by Debian's rustc 1.63 (scripts/win64/check-163.sh): the win64
 #      DLL is built by that compiler, so 1.63 breakage must fail here, not at release
 #   4. fmu-pack --require-win64, twice: the two FMUs must be byte-identical (reproducible)
@@ -11,6 +13,8 @@
 #      (scripts/win64/test-wine.sh)
 #   6. fmu-tests: the FMU imported by rust-fmi
 #   7. the FMPy harness (tests/fmpy/run.sh): validate_fmu, simulate_fmu vs the rig
+#   8. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
+#      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min)
 #
 # usage: scripts/test-all.sh [--no-win64]
 #   --no-win64  skip 3 and 5 and pack without the DLL (for machines without the cross
@@ -25,6 +29,7 @@
 #   gcc-mingw-w64-x86-64      the DLL's linker, and the wine test's host .exe
 #   wine64 wine               runs that .exe and the DLL
 #   python3 python3-venv      the FMPy harness' virtual environment (tests/fmpy/.venv)
+#   valgrind                  memcheck (scripts/valgrind.sh, scripts/valgrind-fmpy.sh)
 # The machine's own Rust toolchain (rustup: cargo, rustfmt, clippy) is assumed.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -41,7 +46,7 @@ done
 started=$SECONDS
 step() { printf '\n==> [%ss] %s\n' "$((SECONDS - started))" "$*"; }
 
-packages=(libclang-dev clang python3 python3-venv)
+packages=(libclang-dev clang python3 python3-venv valgrind)
 if ((win64)); then
     packages+=(rustc cargo libstd-rust-dev-windows gcc-mingw-w64-x86-64 wine64 wine)
 fi
@@ -78,6 +83,10 @@ cargo test --workspace --exclude fmu-tests --exclude tensioner-hardening
 
 step "hardening: property, extreme-grid, soak, concurrency, rig-vs-FMU tests (release)"
 cargo test --release -p tensioner-hardening
+
+step "memcheck, quick: C API tests, instantiate/free cycles, call sequences, corpus, concurrency (scripts/valgrind.sh --quick)"
+# The release binaries of the step above (no new build but the lib's unit tests).
+scripts/valgrind.sh --quick
 
 step "fuzz the C API for 60 s under AddressSanitizer/LeakSanitizer (scripts/fuzz.sh)"
 scripts/fuzz.sh 60
@@ -127,3 +136,6 @@ HYDRAULIC_TENSIONER_FMU=$fmu cargo test -p fmu-tests
 
 step "FMPy harness (tests/fmpy/run.sh)"
 HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" tests/fmpy/run.sh
+
+step "FMPy under memcheck, quick, scoped to HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick)"
+HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" scripts/valgrind-fmpy.sh --quick

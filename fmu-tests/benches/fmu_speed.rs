@@ -41,6 +41,14 @@ fn main() {
     for &(tolerance, label) in &[(None, "default"), (Some(1e-6), "set")] {
         for &h in &[1e-5, 1e-4] {
             let n = (simulated / h).round() as usize;
+            // The host's inputs, computed before the clock starts: the time measured is the
+            // FMU's and the importer's, not the benchmark's own sine.
+            let inputs: Vec<[f64; 2]> = (0..n)
+                .map(|k| {
+                    let (s, v) = sine(AMPLITUDE, FREQUENCY, k as f64 * h);
+                    [s, v]
+                })
+                .collect();
             let mut per_step = Vec::with_capacity(REPEATS);
             let mut peak = 0.0;
             for rep in 0..REPEATS {
@@ -49,10 +57,9 @@ fn main() {
                 let mut force = [0.0];
                 let started = Instant::now();
                 let mut last_cycle_peak = f64::NEG_INFINITY;
-                for k in 0..n {
+                for (k, input) in inputs.iter().enumerate() {
                     let t = k as f64 * h;
-                    let (s, v) = sine(AMPLITUDE, FREQUENCY, t);
-                    inst.set_real(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v])
+                    inst.set_real(&[vr::PLUNGER_S, vr::PLUNGER_V], input)
                         .expect("fmi2SetReal");
                     inst.do_step(t, (k + 1) as f64 * h - t, true)
                         .expect("fmi2DoStep");

@@ -64,6 +64,7 @@ impl Release {
     }
 
     /// Equilibrium excess free air at pressure `p` and its slope d/dp.
+    #[inline]
     pub fn equilibrium_excess(&self, p: f64) -> (f64, f64) {
         if p < self.p_sat {
             (self.per_pa * (self.p_sat - p), -self.per_pa)
@@ -73,6 +74,7 @@ impl Release {
     }
 
     /// `dr/dt` at pressure `p` with excess free air `excess = r - r_s`.
+    #[inline]
     pub fn rate(&self, p: f64, excess: f64) -> Rate {
         let (target, d_target) = self.equilibrium_excess(p);
         let tau = if target > excess {

@@ -38,12 +38,14 @@ impl Seat {
     }
 
     /// Flow area (m2) at lift `x`, Eq. (5): `pi x sin(a) cos(a) (2 r + x sin(a))`.
+    #[inline]
     pub fn flow_area(&self, x: f64) -> f64 {
         let x = x.max(0.0);
         PI * x * self.sin_a * self.cos_a * (2.0 * self.r + x * self.sin_a)
     }
 
     /// d(flow area)/dx.
+    #[inline]
     pub fn flow_area_slope(&self, x: f64) -> f64 {
         if x < 0.0 {
             return 0.0;
@@ -55,6 +57,7 @@ impl Seat {
 /// Turbulent orifice law with a laminar core: `phi(dp) = dp / (dp^2 + dp_t^2)^(1/4)` equals
 /// `sign(dp) sqrt(|dp|)` for `|dp| >> dp_t` and `dp / sqrt(dp_t)` for `|dp| << dp_t`, so the flow
 /// `Cd A sqrt(2/rho) phi(dp)` of Eq. (3) has a finite slope at zero. Returns `(phi, dphi/ddp)`.
+#[inline]
 pub fn orifice_law(dp: f64, dp_t: f64) -> (f64, f64) {
     let s = dp * dp + dp_t * dp_t;
     let q = s.sqrt().sqrt();

@@ -90,6 +90,7 @@ impl Mixture {
 
     /// Volume at `p` of a unit volume of pure oil at `p0`, of a unit volume of air at `p0`, and
     /// the oil bulk modulus at `p`, given also `ln p`.
+    #[inline]
     pub fn unit_volumes(&self, p: f64, ln_p: f64) -> (f64, f64, f64) {
         let x = (p - self.p0) / self.e0;
         let e_oil = self.e0 * (1.0 + self.c * x);

@@ -302,6 +302,8 @@ impl Tensioner {
         P_REF * y[Z].exp()
     }
 
+    // Inlined so that the right-hand side, which needs no slopes, drops their arithmetic.
+    #[inline(always)]
     fn flows(&self, y: &State) -> Flows {
         let c = &self.coef;
         let p = Self::pressure(y);
@@ -334,6 +336,7 @@ impl Tensioner {
         }
     }
 
+    #[inline(always)]
     fn air_terms(&self, p: f64, y: &State) -> AirTerms {
         let c = &self.coef;
         let r = y[R].max(0.0);
@@ -431,11 +434,17 @@ impl OdeSystem<N> for Tensioner {
         let volume = chamber::volume(c.v0, c.area, k.s);
         let q = chamber::compression_flow(f.check_valve, f.leakage + f.relief, c.area, k.v);
         let a = self.air_terms(f.p, y);
-        // Released air adds its volume at p: M dr_kin v_air/(1 - r) per unit time, M = V/vm.
-        let g = a.va1 / (a.vm * (1.0 - y[R]));
-        let dz = a.over_p * (q / volume + a.rate.rate * g);
+        let inv_volume = 1.0 / volume;
+        // Released air adds its volume at p: M dr_kin v_air/(1 - r) per unit time, M = V/vm
+        // (skipped, with its division, while no air is released or absorbed).
+        let released = if a.rate.rate != 0.0 {
+            a.rate.rate * a.va1 / (a.vm * (1.0 - y[R]))
+        } else {
+            0.0
+        };
+        let dz = a.over_p * (q * inv_volume + released);
         let inflow = f.check_valve.max(0.0);
-        let dr = a.rate.rate - a.excess * inflow * a.vm / volume;
+        let dr = a.rate.rate - a.excess * inflow * a.vm * inv_volume;
         if self.mode == BallMode::Free {
             let acc = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;
             State::new(dz, y[W], acc, dr)
@@ -454,6 +463,7 @@ impl OdeSystem<N> for Tensioner {
         let k = self.excitation.at(t);
         let f = self.flows(y);
         let volume = chamber::volume(c.v0, c.area, k.s);
+        let inv_volume = 1.0 / volume;
         let q = chamber::compression_flow(f.check_valve, f.leakage + f.relief, c.area, k.v);
         let a = self.air_terms(f.p, y);
         let r = y[R];
@@ -461,7 +471,7 @@ impl OdeSystem<N> for Tensioner {
             .mixture
             .stiffness_of(f.p, (1.0 - a.r) * a.vo1, a.r * a.va1, a.e_oil);
         let g = a.va1 / (a.vm * (1.0 - r));
-        let s_flow = q / volume + a.rate.rate * g;
+        let s_flow = q * inv_volume + a.rate.rate * g;
         let dq_dz = f.p * (f.d_check_valve_dp - c.g_leak - f.d_relief_dp);
         let inflow = f.check_valve.max(0.0);
         let open = if f.check_valve > 0.0 { 1.0 } else { 0.0 };
@@ -470,7 +480,7 @@ impl OdeSystem<N> for Tensioner {
             a.over_p * s_flow,
             0.0,
             0.0,
-            a.rate.rate - a.excess * inflow * a.vm / volume,
+            a.rate.rate - a.excess * inflow * a.vm * inv_volume,
         );
         let mut jac = SMatrix::<f64, N, N>::zeros();
         // d ln g / d ln p = -1/kappa - p dvm/dp / vm; d ln g / dr = -dvm/dr / vm + 1/(1 - r).
@@ -479,10 +489,10 @@ impl OdeSystem<N> for Tensioner {
         let rate_g = a.rate.rate * g;
         jac[(Z, Z)] = a.over_p
             * (st.dln_over_p * s_flow
-                + dq_dz / volume
+                + dq_dz * inv_volume
                 + g * f.p * a.rate.d_dp
                 + rate_g * dlng_dlnp);
-        jac[(Z, X)] = a.over_p / volume * f.d_check_valve_dx;
+        jac[(Z, X)] = a.over_p * inv_volume * f.d_check_valve_dx;
         // d ln(E/p) / dr of the mixture: d ln vm/dr - d ln(compliance)/dr.
         let dln_over_p_dr = {
             let compliance = -a.p_dvm_dp;
@@ -490,13 +500,16 @@ impl OdeSystem<N> for Tensioner {
         };
         jac[(Z, R)] = a.over_p * (dln_over_p_dr * s_flow + g * a.rate.d_dr + rate_g * dlng_dr);
         // The motion enters through V(s(t)) and the swept flow A v(t).
-        let dfdt_z = a.over_p * (q * c.area * k.v / volume + c.area * k.a) / volume;
+        let dfdt_z = a.over_p * (q * c.area * k.v * inv_volume + c.area * k.a) * inv_volume;
         // Free air: dr = rate - e Q_in vm / V.
         jac[(R, Z)] = f.p * a.rate.d_dp
-            - a.excess / volume * (f.p * f.d_check_valve_dp * open * a.vm + inflow * a.p_dvm_dp);
-        jac[(R, X)] = -a.excess * open * f.d_check_valve_dx * a.vm / volume;
-        jac[(R, R)] = a.rate.d_dr - inflow * a.vm / volume - a.excess * inflow * a.dvm_dr / volume;
-        let dfdt_r = -a.excess * inflow * a.vm * c.area * k.v / (volume * volume);
+            - a.excess
+                * inv_volume
+                * (f.p * f.d_check_valve_dp * open * a.vm + inflow * a.p_dvm_dp);
+        jac[(R, X)] = -a.excess * open * f.d_check_valve_dx * a.vm * inv_volume;
+        jac[(R, R)] =
+            a.rate.d_dr - inflow * a.vm * inv_volume - a.excess * inflow * a.dvm_dr * inv_volume;
+        let dfdt_r = -a.excess * inflow * a.vm * c.area * k.v * inv_volume * inv_volume;
         if self.mode == BallMode::Free {
             rhs[X] = y[W];
             rhs[W] = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;

@@ -349,7 +349,8 @@ fn scipy_peer(
     let out = Command::new(&python)
         .arg(root.join("benches/scipy_peer.py"))
         .arg(&file)
-        .args(["--cycles", &cycles.to_string()])
+        // The fastest of nine runs per tolerance: Python's timings here scatter by up to 2x.
+        .args(["--cycles", &cycles.to_string(), "--repeat", "9"])
         .args(
             ["1e-4", "3e-5", "1e-5", "3e-6", "1e-6", "3e-7", "1e-7"]
                 .iter()
@@ -373,7 +374,7 @@ fn scipy_peer(
         }
     };
     println!(
-        "SciPy peer (solve_ivp LSODA, {} cycles, same equations, fastest of 3 runs):",
+        "SciPy peer (solve_ivp LSODA, {} cycles, same equations, fastest of 9 runs):",
         cycles
     );
     let mut peer = Vec::new();

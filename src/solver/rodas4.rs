@@ -207,7 +207,10 @@ impl<const N: usize> Rodas4<N> {
             if error <= 1.0 {
                 let trial = trial.expect("finite error means a trial");
                 let err = error.max(1e-10);
-                let mut factor = self.config.safety / quartic_root(err);
+                // What this step's error says of the next one's size, before the predictive
+                // correction and the growth cap.
+                let own = self.config.safety / quartic_root(err);
+                let mut factor = own;
                 // Gustafsson's predictive controller (as in Hairer's rodas.f): when the error
                 // grows from step to step, shrink before a rejection forces it.
                 if let Some((h_acc, err_acc)) = self.last_accepted {
@@ -216,21 +219,16 @@ impl<const N: usize> Rodas4<N> {
                     factor = factor.min(predictive);
                 }
                 self.last_accepted = Some((h, err.max(1e-2)));
-                factor = factor.min(if rejections > 0 {
+                let cap = if rejections > 0 {
                     1.0
                 } else {
                     self.config.max_growth
-                });
-                let mut next = h * factor.max(self.config.min_shrink);
+                };
+                let mut next = h * factor.min(cap).max(self.config.min_shrink);
                 if first_after_jump {
-                    // What this step's error says of itself, not of the smooth steps after it.
-                    let own = self.config.safety / quartic_root(err);
-                    let own = own.min(if rejections > 0 {
-                        1.0
-                    } else {
-                        self.config.max_growth
-                    });
-                    self.h_discontinuity = Some(h * own.max(self.config.min_shrink));
+                    // The next first step after a jump: from this one's own error, not from the
+                    // smooth steps' history.
+                    self.h_discontinuity = Some(h * own.min(cap).max(self.config.min_shrink));
                 }
                 if clipped || first_after_jump {
                     // A step cut short by the stop time, or one through the transient after a

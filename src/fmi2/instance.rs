@@ -473,8 +473,10 @@ impl Instance {
     }
 
     /// Stores checked candidate values; outputs become stale.
-    fn commit(&mut self, params: Params, inputs: Inputs) {
-        self.core.params = params;
+    fn commit(&mut self, params: Option<Params>, inputs: Inputs) {
+        if let Some(params) = params {
+            self.core.params = params;
+        }
         self.core.inputs = inputs;
         self.core.outputs = None;
     }
@@ -513,13 +515,7 @@ impl Instance {
         if stroke_set {
             check_volume(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)?;
         }
-        match new_params {
-            Some(params) => self.commit(params, inputs),
-            None => {
-                self.core.inputs = inputs;
-                self.core.outputs = None;
-            }
-        }
+        self.commit(new_params, inputs);
         Ok(())
     }
 
@@ -535,7 +531,7 @@ impl Instance {
             params.set(r, x).map_err(|e| e.to_string())?;
         }
         let inputs = self.core.inputs;
-        self.commit(params, inputs);
+        self.commit(Some(params), inputs);
         Ok(())
     }
 

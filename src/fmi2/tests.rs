@@ -1090,24 +1090,3 @@ fn status_queries_and_functions_not_provided() {
     assert_eq!(fmu.state(), State::StepComplete);
     assert_eq!(fmu.step(H, H), OK);
 }
-
-/// Per-step cost (not an assertion): `cargo test --release -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn per_step_cost() {
-    let fmu = Fmu::new();
-    fmu.init();
-    drive(&fmu, 0, 1000);
-    let n = 100_000;
-    let started = std::time::Instant::now();
-    drive(&fmu, 1000, n);
-    let elapsed = started.elapsed();
-    let stats = fmu.instance().integrator_stats().unwrap();
-    eprintln!(
-        "{} steps of {} s: {:.3} us per set+doStep+get, {} integrator steps in total",
-        n,
-        H,
-        elapsed.as_secs_f64() * 1e6 / n as f64,
-        stats.steps
-    );
-}

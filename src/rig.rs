@@ -6,7 +6,7 @@
 //! previous cycle; the run is periodic when every relative change is below
 //! [`RigSettings::periodic_tolerance`] (at least [`RigSettings::min_cycles`] cycles).
 
-use crate::model::{Excitation, Operating, Sample};
+use crate::model::{Excitation, Kinematics, Operating, Sample};
 use crate::simulation::{Simulation, DEFAULT_TOLERANCE};
 use crate::solver::{SolverError, Stats};
 use crate::variables::{ParamError, Params};
@@ -272,6 +272,14 @@ pub fn run(
     sim.set_max_step(period / settings.min_steps_per_cycle);
 
     let n = settings.samples_per_cycle;
+    // The grid's phases are the same every cycle: the motion there is evaluated once, at the
+    // first cycle's times (which also keeps the sine's argument small).
+    let grid: Vec<(f64, Kinematics)> = (0..=n)
+        .map(|k| {
+            let t = period * k as f64 / n as f64;
+            (t, excitation.at(t))
+        })
+        .collect();
     let mut history = Vec::new();
     let mut samples = Vec::with_capacity(n + 1);
     let mut periodic = false;
@@ -290,17 +298,16 @@ pub fn run(
             let now = sim.time();
             // Loop samples inside the step just taken, from the continuous extension.
             while k <= n {
-                let ts = if k == n {
-                    t_end
-                } else {
-                    t_start + period * k as f64 / n as f64
-                };
+                let (phase, motion) = &grid[k];
+                let ts = if k == n { t_end } else { t_start + phase };
                 if ts > now {
                     break;
                 }
-                let o = sim.sample_at(ts).unwrap_or_else(|| sim.sample());
+                let o = sim
+                    .sample_at_in_motion(ts, motion)
+                    .unwrap_or_else(|| sim.sample());
                 metrics.include(&o);
-                samples.push(LoopSample::from((ts - t_start, &o)));
+                samples.push(LoopSample::from((*phase, &o)));
                 k += 1;
             }
             metrics.include(&sim.sample());

@@ -3,7 +3,9 @@
 //! [`SimulationState`] is its serializable form.
 
 use crate::model::tensioner::{N, R};
-use crate::model::{BallMode, Coefficients, Excitation, Operating, Outputs, Sample, Tensioner};
+use crate::model::{
+    BallMode, Coefficients, Excitation, Kinematics, Operating, Outputs, Sample, Tensioner,
+};
 use crate::solver::{Config, Rodas4, SolverError, Stats, StepOutcome};
 use crate::variables::{self, ParamError, Params};
 use nalgebra::SVector;
@@ -200,6 +202,13 @@ impl Simulation {
     pub fn sample_at(&self, t: f64) -> Option<Sample> {
         let y = self.solver.interpolate(t)?;
         Some(self.system.sample(t, &y))
+    }
+
+    /// [`Simulation::sample_at`] with the plunger motion `k` at `t` supplied by the caller: the
+    /// rig's loop grid has the same phases every cycle, so it evaluates the excitation there once.
+    pub fn sample_at_in_motion(&self, t: f64, k: &Kinematics) -> Option<Sample> {
+        let y = self.solver.interpolate(t)?;
+        Some(self.system.sample_in_motion(k, &y))
     }
 
     /// Start of the last step, where [`Simulation::outputs_at`] is valid from.

@@ -8,7 +8,7 @@
 
 use super::air::Release;
 use super::check_valve::{orifice_law, BallMode, Seat};
-use super::excitation::Excitation;
+use super::excitation::{Excitation, Kinematics};
 use super::oil::{self, Mixture};
 use super::{chamber, leakage, plunger, relief};
 use crate::solver::OdeSystem;
@@ -376,12 +376,17 @@ impl Tensioner {
 
     /// The quantities a rig loop records at `(t, y)`: cheaper than [`Tensioner::outputs`].
     pub fn sample(&self, t: f64, y: &State) -> Sample {
-        self.sample_with(t, y, &self.flows(y))
+        self.sample_with(&self.excitation.at(t), y, &self.flows(y))
     }
 
-    fn sample_with(&self, t: f64, y: &State, f: &Flows) -> Sample {
+    /// [`Tensioner::sample`] with the plunger motion `k` at the sample's time supplied by the
+    /// caller (the rig's sample grid repeats every cycle, so it evaluates the sine once).
+    pub fn sample_in_motion(&self, k: &Kinematics, y: &State) -> Sample {
+        self.sample_with(k, y, &self.flows(y))
+    }
+
+    fn sample_with(&self, k: &Kinematics, y: &State, f: &Flows) -> Sample {
         let c = &self.coef;
-        let k = self.excitation.at(t);
         Sample {
             stroke: k.s,
             velocity: k.v,
@@ -402,7 +407,7 @@ impl Tensioner {
     pub fn outputs(&self, t: f64, y: &State) -> Outputs {
         let c = &self.coef;
         let f = self.flows(y);
-        let s = self.sample_with(t, y, &f);
+        let s = self.sample_with(&self.excitation.at(t), y, &f);
         Outputs {
             force: s.force,
             pressure: s.pressure,

@@ -362,37 +362,23 @@ impl<const N: usize> Rodas4<N> {
         let lu = SmallLu::new(&e)?;
         let inv_h = 1.0 / h;
         let mut u = [SVector::<f64, N>::zeros(); 6];
-        for i in 0..6 {
-            let f = if i == 0 {
-                *f0
-            } else {
-                let mut yi = y;
-                // Stage 6 is evaluated at the embedded solution y5 + U5.
-                let (row, upto) = if i == 5 { (4, 4) } else { (i, i) };
-                for (j, uj) in u.iter().enumerate().take(upto) {
-                    yi += uj * A[row][j];
-                }
-                if i == 5 {
-                    yi += u[4];
-                }
-                self.stats.rhs_evals += 1;
-                sys.rhs(t + C[i] * h, &yi)
-            };
-            let mut b = f;
-            for (j, uj) in u.iter().enumerate().take(i) {
-                b += uj * (CC[i][j] * inv_h);
-            }
-            if D[i] != 0.0 {
-                b += ft * (h * D[i]);
-            }
-            // Non-finite stages propagate into y_new and the error: checked once below.
-            u[i] = lu.solve(&b);
+        // The stages one by one with their index a constant, so that every sum over the earlier
+        // increments unrolls (a loop over the stages left them as loops: 20 % of the rig's time).
+        u[0] = lu.solve(&(f0 + ft * (h * D[0])));
+        self.stage::<S, 1>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
+        self.stage::<S, 2>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
+        self.stage::<S, 3>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
+        // Stage 5's argument y + sum_j A[4][j] U_j is the base y5 of both solutions; stage 6 is
+        // evaluated at y5 + U5, and y_new = y5 + U5 + U6.
+        let y5 = self.stage::<S, 4>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
+        let y6 = y5 + u[4];
+        self.stats.rhs_evals += 1;
+        let mut b = sys.rhs(t + C[5] * h, &y6);
+        for j in 0..5 {
+            b += u[j] * (CC[5][j] * inv_h);
         }
-        let mut y5 = y;
-        for (j, uj) in u.iter().enumerate().take(4) {
-            y5 += uj * A[4][j];
-        }
-        let y_new = y5 + u[4] + u[5];
+        u[5] = lu.solve(&b);
+        let y_new = y6 + u[5];
         let mut sum = 0.0;
         for k in 0..N {
             let scale = self.config.atol[k] + self.config.rtol * y[k].abs().max(y_new[k].abs());
@@ -402,8 +388,8 @@ impl<const N: usize> Rodas4<N> {
         let error = (sum / N as f64).sqrt();
         let mut dense = [SVector::<f64, N>::zeros(); 2];
         for (row, d) in dense.iter_mut().enumerate() {
-            for (j, uj) in u.iter().enumerate().take(5) {
-                *d += uj * H[row][j];
+            for j in 0..5 {
+                *d += u[j] * H[row][j];
             }
         }
         if !error.is_finite() || !all_finite(&y_new) {
@@ -414,6 +400,38 @@ impl<const N: usize> Rodas4<N> {
             error,
             dense,
         })
+    }
+
+    /// Stage `I` (1..=4) of a trial: its right-hand side at `y + sum_j A[I][j] U_j`, the coupling
+    /// to the earlier increments, the time-derivative term, and the solve for `U_I`. Returns the
+    /// stage's argument (for `I` = 4 the embedded solution's base `y5`).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn stage<S: OdeSystem<N>, const I: usize>(
+        &mut self,
+        sys: &S,
+        lu: &SmallLu<N>,
+        u: &mut [SVector<f64, N>; 6],
+        t: f64,
+        y: &SVector<f64, N>,
+        h: f64,
+        inv_h: f64,
+        ft: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        let mut yi = *y;
+        for j in 0..I {
+            yi += u[j] * A[I][j];
+        }
+        self.stats.rhs_evals += 1;
+        let mut b = sys.rhs(t + C[I] * h, &yi);
+        for j in 0..I {
+            b += u[j] * (CC[I][j] * inv_h);
+        }
+        if D[I] != 0.0 {
+            b += ft * (h * D[I]);
+        }
+        u[I] = lu.solve(&b);
+        yi
     }
 }
 

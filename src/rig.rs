@@ -167,16 +167,28 @@ impl CycleMetrics {
     }
 
     fn include(&mut self, o: &Sample) {
-        self.peak_force = self.peak_force.max(o.force);
-        self.min_force = self.min_force.min(o.force);
-        self.peak_pressure = self.peak_pressure.max(o.pressure);
-        self.min_pressure = self.min_pressure.min(o.pressure);
-        self.peak_leakage_flow = self.peak_leakage_flow.max(o.leakage_flow);
-        self.peak_check_valve_flow = self.peak_check_valve_flow.max(o.check_valve_flow);
-        self.min_check_valve_flow = self.min_check_valve_flow.min(o.check_valve_flow);
-        self.max_ball_lift = self.max_ball_lift.max(o.ball_lift);
-        self.min_ball_lift = self.min_ball_lift.min(o.ball_lift);
-        self.max_free_air = self.max_free_air.max(o.free_air);
+        // Samples are finite (the solver refuses non-finite states), so plain comparisons do:
+        // `f64::max` and `min`, with their NaN handling, made this 80 instructions a sample.
+        fn raise(m: &mut f64, v: f64) {
+            if v > *m {
+                *m = v;
+            }
+        }
+        fn lower(m: &mut f64, v: f64) {
+            if v < *m {
+                *m = v;
+            }
+        }
+        raise(&mut self.peak_force, o.force);
+        lower(&mut self.min_force, o.force);
+        raise(&mut self.peak_pressure, o.pressure);
+        lower(&mut self.min_pressure, o.pressure);
+        raise(&mut self.peak_leakage_flow, o.leakage_flow);
+        raise(&mut self.peak_check_valve_flow, o.check_valve_flow);
+        lower(&mut self.min_check_valve_flow, o.check_valve_flow);
+        raise(&mut self.max_ball_lift, o.ball_lift);
+        lower(&mut self.min_ball_lift, o.ball_lift);
+        raise(&mut self.max_free_air, o.free_air);
     }
 
     /// Largest relative change against `prev` of the quantities the periodicity test uses.

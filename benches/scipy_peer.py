@@ -187,9 +187,15 @@ def main():
     ap.add_argument("--repeat", type=int, default=3, help="runs per tolerance; the fastest counts")
     a = ap.parse_args()
     P = load_params(a.params)
-    for rtol in a.rtol or [1e-6]:
-        runs = [run(P, rtol, a.cycles) for _ in range(a.repeat)]
-        r = min(runs, key=lambda x: x["seconds"])
+    rtols = a.rtol or [1e-6]
+    # Round-robin over the tolerances, so that a slow spell of the machine spreads over all of
+    # them instead of spoiling one tolerance's every run.
+    runs = {rtol: [] for rtol in rtols}
+    for _ in range(a.repeat):
+        for rtol in rtols:
+            runs[rtol].append(run(P, rtol, a.cycles))
+    for rtol in rtols:
+        r = min(runs[rtol], key=lambda x: x["seconds"])
         if a.reference:
             r["relative_error"] = abs(r["peak_force"] - a.reference) / a.reference
         print(json.dumps(r))

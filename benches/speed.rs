@@ -165,26 +165,35 @@ fn main() {
     co_simulation_table(&params);
 
     // 5. SciPy peer, same equations, same parameters, same number of cycles; the Rust side
-    //    at three tolerances, each against the cheapest peer run at least as accurate.
+    //    at five tolerances, each against the cheapest peer run at least as accurate (the peer's
+    //    tolerances span the same accuracies and beyond, so that every Rust run has a match).
     let reference_loop = loop_forces(&reference);
-    let rust: Vec<Accuracy> = [1e-4, 1e-5, settings.solver_tolerance]
+    let tolerances = [1e-3, 3e-4, 1e-4, 1e-5, settings.solver_tolerance];
+    let runs: Vec<RigSettings> = tolerances
         .iter()
-        .map(|&tol| {
-            let s = RigSettings {
-                solver_tolerance: tol,
-                ..settings
-            };
-            let mut seconds = f64::INFINITY;
-            let mut last = None;
-            for _ in 0..300 {
-                let t = Instant::now();
-                let r = rig::run(&params, baseline(), &s).expect("baseline runs");
-                seconds = seconds.min(t.elapsed().as_secs_f64());
-                last = Some(r);
-            }
-            let (peak_error, loop_error) = accuracy(&loop_forces(&last.unwrap()), &reference_loop);
+        .map(|&tol| RigSettings {
+            solver_tolerance: tol,
+            ..settings
+        })
+        .collect();
+    // Fastest of 300 runs each, round-robin over the tolerances (as the peer does) so that a
+    // slow spell of the machine cannot spoil one tolerance alone.
+    let mut seconds = vec![f64::INFINITY; runs.len()];
+    for _ in 0..300 {
+        for (s, best) in runs.iter().zip(seconds.iter_mut()) {
+            let t = Instant::now();
+            rig::run(&params, baseline(), s).expect("baseline runs");
+            *best = best.min(t.elapsed().as_secs_f64());
+        }
+    }
+    let rust: Vec<Accuracy> = runs
+        .iter()
+        .zip(&seconds)
+        .map(|(s, &seconds)| {
+            let r = rig::run(&params, baseline(), s).expect("baseline runs");
+            let (peak_error, loop_error) = accuracy(&loop_forces(&r), &reference_loop);
             Accuracy {
-                rtol: tol,
+                rtol: s.solver_tolerance,
                 seconds,
                 peak_error,
                 loop_error,
@@ -349,12 +358,15 @@ fn scipy_peer(
     let out = Command::new(&python)
         .arg(root.join("benches/scipy_peer.py"))
         .arg(&file)
-        // The fastest of nine runs per tolerance: Python's timings here scatter by up to 2x.
-        .args(["--cycles", &cycles.to_string(), "--repeat", "9"])
+        // The fastest of 15 runs per tolerance, round-robin over the tolerances: Python's
+        // timings here scatter by up to 2x.
+        .args(["--cycles", &cycles.to_string(), "--repeat", "15"])
         .args(
-            ["1e-4", "3e-5", "1e-5", "3e-6", "1e-6", "3e-7", "1e-7"]
-                .iter()
-                .flat_map(|r| ["--rtol", r]),
+            [
+                "1e-3", "3e-4", "1e-4", "3e-5", "1e-5", "3e-6", "1e-6", "3e-7", "1e-7", "3e-8",
+            ]
+            .iter()
+            .flat_map(|r| ["--rtol", r]),
         )
         .output();
     let _ = std::fs::remove_file(&file);
@@ -374,7 +386,7 @@ fn scipy_peer(
         }
     };
     println!(
-        "SciPy peer (solve_ivp LSODA, {} cycles, same equations, fastest of 9 runs):",
+        "SciPy peer (solve_ivp LSODA, {} cycles, same equations, fastest of 15 runs):",
         cycles
     );
     let mut peer = Vec::new();

@@ -1,8 +1,10 @@
-//! Verification of the RODAS4 integrator on problems with known answers: measured order of
-//! convergence (solution and continuous extension), a stiff reference problem (Robertson),
-//! tolerance proportionality, and event location.
+//! Verification of the RODAS4 and RODAS5 integrators on problems with known answers: measured
+//! order of convergence (solution and continuous extension), a stiff reference problem
+//! (Robertson), tolerance proportionality, and event location.
 
-use hydraulic_tensioner::solver::{Config, OdeSystem, Rodas4, StepOutcome};
+use hydraulic_tensioner::solver::{
+    Config, OdeSystem, Rodas4Tableau, Rodas5Tableau, Rosenbrock, StepOutcome, Tableau,
+};
 use nalgebra::{SMatrix, SVector};
 
 /// `y' = -y + sin t`, `y(0) = 1`: exact `y = 1.5 e^-t + (sin t - cos t) / 2`. Non-autonomous,
@@ -33,20 +35,20 @@ fn fixed_step<const N: usize>(h: f64) -> Config<N> {
     c
 }
 
-fn forced_error(h: f64) -> f64 {
-    let mut solver = Rodas4::new(fixed_step::<1>(h), 0.0, SVector::<f64, 1>::new(1.0));
+fn forced_error<T: Tableau>(h: f64) -> f64 {
+    let mut solver = Rosenbrock::<1, T>::new(fixed_step::<1>(h), 0.0, SVector::<f64, 1>::new(1.0));
     solver.advance_to(&mut Forced, 2.0).unwrap();
     (solver.state()[0] - forced_exact(2.0)).abs()
 }
 
-#[test]
-fn order_of_convergence_is_four() {
+/// The orders observed with fixed steps 0.2 ... 0.025 must lie in `range`.
+fn assert_order<T: Tableau>(range: std::ops::Range<f64>) {
     let hs = [0.2, 0.1, 0.05, 0.025];
-    let errors: Vec<f64> = hs.iter().map(|&h| forced_error(h)).collect();
+    let errors: Vec<f64> = hs.iter().map(|&h| forced_error::<T>(h)).collect();
     for w in errors.windows(2) {
         let order = (w[0] / w[1]).log2();
         assert!(
-            (3.7..4.6).contains(&order),
+            range.contains(&order),
             "observed order {} from errors {:?}",
             order,
             errors
@@ -55,24 +57,48 @@ fn order_of_convergence_is_four() {
 }
 
 #[test]
-fn continuous_extension_has_local_order_four() {
-    // Error of the interpolant at the middle of the first step: O(h^4) for an order-3 extension.
+fn order_of_convergence_is_four() {
+    assert_order::<Rodas4Tableau>(3.7..4.6);
+}
+
+#[test]
+fn rodas5_order_of_convergence_is_five() {
+    // Measured: 5.28, 5.00, 4.94 (a transcription error in the tableau would drop it).
+    assert_order::<Rodas5Tableau>(4.7..5.6);
+}
+
+/// The interpolant's error at the middle of the first step, for steps `h1` and `h1 / 2`: the
+/// observed local order must exceed `min_order`, the error at `h1 / 2` stay below `max_error`.
+fn assert_extension_order<T: Tableau>(h1: f64, min_order: f64, max_error: f64) {
     let err = |h: f64| {
-        let mut solver = Rodas4::new(fixed_step::<1>(h), 0.0, SVector::<f64, 1>::new(1.0));
+        let mut solver =
+            Rosenbrock::<1, T>::new(fixed_step::<1>(h), 0.0, SVector::<f64, 1>::new(1.0));
         solver.step(&mut Forced, 10.0).unwrap();
         let mid = solver.interpolate(0.5 * h).unwrap()[0];
         (mid - forced_exact(0.5 * h)).abs()
     };
-    let (e1, e2) = (err(0.2), err(0.1));
+    let (e1, e2) = (err(h1), err(0.5 * h1));
     let order = (e1 / e2).log2();
     assert!(
-        order > 3.6,
+        order > min_order,
         "interpolation error ratio gives order {} ({} / {})",
         order,
         e1,
         e2
     );
-    assert!(e2 < 1e-6, "interpolation error {}", e2);
+    assert!(e2 < max_error, "interpolation error {}", e2);
+}
+
+#[test]
+fn continuous_extension_has_local_order_four() {
+    // O(h^4) for RODAS4's order-3 extension.
+    assert_extension_order::<Rodas4Tableau>(0.2, 3.6, 1e-6);
+}
+
+#[test]
+fn rodas5_continuous_extension_has_local_order_five() {
+    // O(h^5) for RODAS5's order-4 extension (measured 4.9 at these steps).
+    assert_extension_order::<Rodas5Tableau>(0.1, 4.6, 1e-8);
 }
 
 /// Robertson's stiff chemical kinetics (Hairer & Wanner, Section IV.1).
@@ -100,13 +126,15 @@ impl OdeSystem<3> for Robertson {
     }
 }
 
-#[test]
-fn robertson_matches_reference_at_t40() {
+/// Robertson to t = 40 at rtol 1e-9 with `T`: the state must match the reference to 1e-6
+/// relative, and the step count lie in `steps` (an effort snapshot: a regression in step-size
+/// control shows as a jump; an explicit method would need millions).
+fn assert_robertson<T: Tableau>(steps_range: std::ops::Range<u64>) {
     // Reference solution at t = 40 (Hairer & Wanner's test set, computed at tolerance 1e-14):
     // y = (0.715 827 068 7, 9.185 534 765e-6, 0.284 163 745 7).
     let reference = [0.715_827_068_7, 9.185_534_765e-6, 0.284_163_745_7];
     let atol = SVector::<f64, 3>::new(1e-12, 1e-16, 1e-12);
-    let mut solver = Rodas4::new(
+    let mut solver = Rosenbrock::<3, T>::new(
         Config::new(1e-9, atol),
         0.0,
         SVector::<f64, 3>::new(1.0, 0.0, 0.0),
@@ -124,20 +152,31 @@ fn robertson_matches_reference_at_t40() {
             rel
         );
     }
-    // Effort snapshot (measured: 1959 steps at this tolerance): a regression in step-size
-    // control shows as a jump; an explicit method would need millions.
     let steps = solver.stats().steps;
     assert!(
-        (1700..2300).contains(&steps),
-        "Robertson took {} steps (snapshot 1959)",
-        steps
+        steps_range.contains(&steps),
+        "Robertson took {} steps, outside {:?}",
+        steps,
+        steps_range
     );
 }
 
 #[test]
-fn error_falls_in_proportion_to_tolerance() {
+fn robertson_matches_reference_at_t40() {
+    // Measured: 1959 steps.
+    assert_robertson::<Rodas4Tableau>(1700..2300);
+}
+
+#[test]
+fn rodas5_robertson_matches_reference_at_t40() {
+    // Measured: 766 steps, 2.6x fewer than RODAS4 at this tight tolerance.
+    assert_robertson::<Rodas5Tableau>(650..900);
+}
+
+/// The global error at `t = 5` stays below the tolerance and falls with it.
+fn assert_tolerance_proportionality<T: Tableau>() {
     let run = |rtol: f64| {
-        let mut solver = Rodas4::new(
+        let mut solver = Rosenbrock::<1, T>::new(
             Config::new(rtol, SVector::<f64, 1>::new(rtol)),
             0.0,
             SVector::<f64, 1>::new(1.0),
@@ -160,6 +199,12 @@ fn error_falls_in_proportion_to_tolerance() {
         e7,
         e9
     );
+}
+
+#[test]
+fn error_falls_in_proportion_to_tolerance() {
+    assert_tolerance_proportionality::<Rodas4Tableau>();
+    assert_tolerance_proportionality::<Rodas5Tableau>();
 }
 
 /// A falling ball on the floor: `x'' = -g`, event at `x = 0`, stops there. The first impact
@@ -200,12 +245,12 @@ impl OdeSystem<2> for Drop {
     }
 }
 
-#[test]
-fn event_is_located_exactly_and_applied_once() {
+/// A dropped ball lands at `sqrt(2/g)` within 1e-10 s, once.
+fn assert_event_located<T: Tableau>() {
     let mut sys = Drop { landed: false };
     let mut config = Config::new(1e-8, SVector::<f64, 2>::repeat(1e-10));
     config.initial_step = 0.05;
-    let mut solver = Rodas4::new(config, 0.0, SVector::<f64, 2>::new(1.0, 0.0));
+    let mut solver = Rosenbrock::<2, T>::new(config, 0.0, SVector::<f64, 2>::new(1.0, 0.0));
     let mut event_time = None;
     loop {
         match solver.step(&mut sys, 2.0).unwrap() {
@@ -224,4 +269,10 @@ fn event_is_located_exactly_and_applied_once() {
     );
     assert_eq!(solver.stats().events, 1);
     assert_eq!(solver.state()[0], 0.0);
+}
+
+#[test]
+fn event_is_located_exactly_and_applied_once() {
+    assert_event_located::<Rodas4Tableau>();
+    assert_event_located::<Rodas5Tableau>();
 }

@@ -30,7 +30,8 @@ use serde::{Deserialize, Serialize};
 pub const MAGIC: [u8; 8] = *b"HTFMUST\0";
 /// Version of the layout and payload; bump it when either changes.
 /// 2: the integrator remembers the first step after an input jump (`Rodas4::mark_discontinuity`).
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: the continuous extension has a third coefficient (zero for RODAS4; RODAS5 uses it).
+pub const FORMAT_VERSION: u32 = 3;
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 20;
 

@@ -1,19 +1,22 @@
 //! Stiff, adaptive, error-controlled integration with located events.
 //!
-//! The method is RODAS4 (Hairer & Wanner), a linearly implicit Rosenbrock method: one Jacobian
-//! and one LU decomposition per step, no Newton iteration, L-stable and stiffly accurate,
-//! order 4 with an embedded order-3 error estimate and a continuous extension of order 3 that
-//! locates events. Why this method and not a crate: docs/solver.md.
+//! The methods are RODAS4 (Hairer & Wanner) and RODAS5 (Di Marzo), linearly implicit Rosenbrock
+//! methods: one Jacobian and one LU decomposition per step, no Newton iteration, L-stable and
+//! stiffly accurate. RODAS4 is of order 4 with an embedded order-3 error estimate and a
+//! continuous extension of order 3; RODAS5 of order 5, 4 and 4. The continuous extension
+//! locates events. The FMU steps with RODAS4, the rig with RODAS5. Why these methods and not a
+//! crate: docs/solver.md.
 //!
 //! Everything works on nalgebra's statically sized vectors and matrices: nothing is allocated
 //! while stepping.
 
 mod events;
 mod lu;
-mod rodas4;
+mod rosenbrock;
 mod tableau;
 
-pub use rodas4::Rodas4;
+pub use rosenbrock::{Rodas4, Rodas5, Rosenbrock};
+pub use tableau::{Rodas4Tableau, Rodas5Tableau, Tableau};
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -175,7 +178,7 @@ impl std::fmt::Display for SolverError {
 
 impl std::error::Error for SolverError {}
 
-/// How a call to [`Rodas4::step`] ended.
+/// How a call to [`Rosenbrock::step`] ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StepOutcome {
     /// An internal step was taken; the stop time is still ahead.

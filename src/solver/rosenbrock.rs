@@ -1,12 +1,14 @@
-//! The RODAS4 stepper: adaptive steps, error control, continuous output, event location.
+//! The Rosenbrock stepper (RODAS4 or RODAS5, [`super::tableau`]): adaptive steps, error
+//! control, continuous output, event location.
 
 use super::events::illinois_root;
 use super::lu::SmallLu;
 use super::svector_serde;
-use super::tableau::{A, C, CC, D, GAMMA, H};
+use super::tableau::{Rodas4Tableau, Rodas5Tableau, Tableau, MAX_STAGES};
 use super::{Config, OdeSystem, SolverError, Stats, StepOutcome, MAX_EVENTS};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Result of one trial step of size `h` from the current point.
 struct Trial<const N: usize> {
@@ -14,7 +16,7 @@ struct Trial<const N: usize> {
     /// Weighted RMS norm of the error estimate (accept if <= 1).
     error: f64,
     /// Dense-output coefficients of the step.
-    dense: [SVector<f64, N>; 2],
+    dense: [SVector<f64, N>; 3],
 }
 
 /// Continuous extension of the last accepted step.
@@ -30,9 +32,26 @@ struct Dense<const N: usize> {
     c2: SVector<f64, N>,
     #[serde(with = "svector_serde")]
     c3: SVector<f64, N>,
+    /// Zero for RODAS4, whose continuous extension is of order 3.
+    #[serde(with = "svector_serde")]
+    c4: SVector<f64, N>,
 }
 
 impl<const N: usize> Dense<N> {
+    /// The continuous extension of `trial`, a step of `h` from `(t0, y0)`.
+    fn of(t0: f64, h: f64, y0: SVector<f64, N>, trial: &Trial<N>) -> Self {
+        let [c2, c3, c4] = trial.dense;
+        Dense {
+            t0,
+            h,
+            y0,
+            y1: trial.y_new,
+            c2,
+            c3,
+            c4,
+        }
+    }
+
     fn at(&self, t: f64) -> SVector<f64, N> {
         let s = if self.h > 0.0 {
             (t - self.t0) / self.h
@@ -40,14 +59,16 @@ impl<const N: usize> Dense<N> {
             1.0
         };
         let s1 = 1.0 - s;
-        self.y0 * s1 + (self.y1 + (self.c2 + self.c3 * s) * s1) * s
+        self.y0 * s1 + (self.y1 + (self.c2 + (self.c3 + self.c4 * s) * s) * s1) * s
     }
 }
 
-/// RODAS4 integrator state: time, state vector, proposed step, statistics and the continuous
-/// extension of the last step. Plain data: cloning it is a complete snapshot (FMU state).
+/// Rosenbrock integrator state with the coefficients `T`: time, state vector, proposed step,
+/// statistics and the continuous extension of the last step. Plain data: cloning it is a
+/// complete snapshot (FMU state).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Rodas4<const N: usize> {
+#[serde(bound = "")]
+pub struct Rosenbrock<const N: usize, T: Tableau> {
     config: Config<N>,
     t: f64,
     #[serde(with = "svector_serde")]
@@ -58,16 +79,26 @@ pub struct Rodas4<const N: usize> {
     /// The next step starts where the right-hand side jumps in time (new inputs of an FMU).
     at_discontinuity: bool,
     /// Step size to try first after a discontinuity: learnt from the last first step after
-    /// one (see [`Rodas4::mark_discontinuity`]).
+    /// one (see [`Rosenbrock::mark_discontinuity`]).
     h_discontinuity: Option<f64>,
     stats: Stats,
     dense: Option<Dense<N>>,
+    #[serde(skip)]
+    method: PhantomData<T>,
 }
 
-impl<const N: usize> Rodas4<N> {
+/// RODAS4: order 4, continuous extension of order 3; the FMU's integrator (its communication
+/// steps are one or two integrator steps each, where RODAS4's fewer stages are cheaper).
+pub type Rodas4<const N: usize> = Rosenbrock<N, Rodas4Tableau>;
+
+/// RODAS5: order 5, continuous extension of order 4; the rig's integrator (docs/solver.md,
+/// "RODAS5 for the rig": 1.3x cheaper at its default tolerance, for a smaller loop error).
+pub type Rodas5<const N: usize> = Rosenbrock<N, Rodas5Tableau>;
+
+impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
     /// Integrator at `(t0, y0)` with `config`.
     pub fn new(config: Config<N>, t0: f64, y0: SVector<f64, N>) -> Self {
-        Rodas4 {
+        Rosenbrock {
             h: config.initial_step,
             config,
             t: t0,
@@ -77,6 +108,7 @@ impl<const N: usize> Rodas4<N> {
             h_discontinuity: None,
             stats: Stats::default(),
             dense: None,
+            method: PhantomData,
         }
     }
 
@@ -140,7 +172,7 @@ impl<const N: usize> Rodas4<N> {
         Some(d.at(t))
     }
 
-    /// Start time of the last step (where [`Rodas4::interpolate`] is valid from).
+    /// Start time of the last step (where [`Rosenbrock::interpolate`] is valid from).
     pub fn last_step_start(&self) -> Option<f64> {
         self.dense.as_ref().map(|d| d.t0)
     }
@@ -209,13 +241,14 @@ impl<const N: usize> Rodas4<N> {
                 let err = error.max(1e-10);
                 // What this step's error says of the next one's size, before the predictive
                 // correction and the growth cap.
-                let own = self.config.safety / quartic_root(err);
+                let own = self.config.safety / T::controller_root(err);
                 let mut factor = own;
                 // Gustafsson's predictive controller (as in Hairer's rodas.f): when the error
                 // grows from step to step, shrink before a rejection forces it.
                 if let Some((h_acc, err_acc)) = self.last_accepted {
-                    let predictive =
-                        self.config.safety * (h / h_acc) * quartic_root(err_acc / (err * err));
+                    let predictive = self.config.safety
+                        * (h / h_acc)
+                        * T::controller_root(err_acc / (err * err));
                     factor = factor.min(predictive);
                 }
                 self.last_accepted = Some((h, err.max(1e-2)));
@@ -241,7 +274,7 @@ impl<const N: usize> Rodas4<N> {
             rejections += 1;
             self.stats.rejected += 1;
             let factor = if error.is_finite() {
-                (self.config.safety / quartic_root(error)).max(self.config.min_shrink)
+                (self.config.safety / T::controller_root(error)).max(self.config.min_shrink)
             } else {
                 0.25
             };
@@ -275,14 +308,7 @@ impl<const N: usize> Rodas4<N> {
         let y0 = self.y;
         let t1 = if clipped { t_stop } else { t0 + h };
         self.stats.steps += 1;
-        let dense = Dense {
-            t0,
-            h,
-            y0,
-            y1: trial.y_new,
-            c2: trial.dense[0],
-            c3: trial.dense[1],
-        };
+        let dense = Dense::of(t0, h, y0, &trial);
 
         // Event detection: a function that was >= 0 and ends < 0 crossed during the step.
         let n_events = sys.event_count().min(MAX_EVENTS);
@@ -312,14 +338,7 @@ impl<const N: usize> Rodas4<N> {
             let y_event = if h_event > 0.0 {
                 match self.trial(sys, f0, jac, ft, h_event) {
                     Some(tr) => {
-                        self.dense = Some(Dense {
-                            t0,
-                            h: h_event,
-                            y0,
-                            y1: tr.y_new,
-                            c2: tr.dense[0],
-                            c3: tr.dense[1],
-                        });
+                        self.dense = Some(Dense::of(t0, h_event, y0, &tr));
                         tr.y_new
                     }
                     None => dense.at(t_event),
@@ -346,8 +365,10 @@ impl<const N: usize> Rodas4<N> {
         }
     }
 
-    /// One RODAS4 step of size `h` from the current point; `None` if the stage equations are
-    /// singular or produce non-finite numbers.
+    /// One Rosenbrock step of size `h` from the current point; `None` if the stage equations
+    /// are singular or produce non-finite numbers.
+    // The stage index `j` picks the increment and its coefficient alike.
+    #[allow(clippy::needless_range_loop)]
     fn trial<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
@@ -358,38 +379,39 @@ impl<const N: usize> Rodas4<N> {
     ) -> Option<Trial<N>> {
         let t = self.t;
         let y = self.y;
-        let e = SMatrix::<f64, N, N>::identity() * (1.0 / (h * GAMMA)) - jac;
+        let e = SMatrix::<f64, N, N>::identity() * (1.0 / (h * T::GAMMA)) - jac;
         let lu = SmallLu::new(&e)?;
         let inv_h = 1.0 / h;
-        let mut u = [SVector::<f64, N>::zeros(); 6];
+        let mut u = [SVector::<f64, N>::zeros(); MAX_STAGES];
         // The stages one by one with their index a constant, so that every sum over the earlier
-        // increments unrolls (a loop over the stages left them as loops: 20 % of the rig's time).
-        u[0] = lu.solve(&(f0 + ft * (h * D[0])));
-        self.stage::<S, 1>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
-        self.stage::<S, 2>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
-        self.stage::<S, 3>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
-        // Stage 5's argument y + sum_j A[4][j] U_j is the base y5 of both solutions; stage 6 is
-        // evaluated at y5 + U5, and y_new = y5 + U5 + U6.
-        let y5 = self.stage::<S, 4>(sys, &lu, &mut u, t, &y, h, inv_h, ft);
-        let y6 = y5 + u[4];
-        self.stats.rhs_evals += 1;
-        let mut b = sys.rhs(t + C[5] * h, &y6);
-        for j in 0..5 {
-            b += u[j] * (CC[5][j] * inv_h);
+        // increments unrolls (a loop over the stages left them as loops: 4.4 % of the rig's
+        // instructions); the stages a method does not have are skipped at compile time.
+        u[0] = lu.solve(&(f0 + ft * (h * T::D[0])));
+        let mut arg = y;
+        arg = self.stage::<S, 1>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 2>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 3>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 4>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 5>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        if T::STAGES > 6 {
+            arg = self.stage::<S, 6>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+            arg = self.stage::<S, 7>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
         }
-        u[5] = lu.solve(&b);
-        let y_new = y6 + u[5];
+        // Stiffly accurate: the new solution is the last stage's argument plus its increment,
+        // and that increment is the error estimate.
+        let last = u[T::STAGES - 1];
+        let y_new = arg + last;
         let mut sum = 0.0;
         for k in 0..N {
             let scale = self.config.atol[k] + self.config.rtol * y[k].abs().max(y_new[k].abs());
-            let r = u[5][k] / scale;
+            let r = last[k] / scale;
             sum += r * r;
         }
         let error = (sum / N as f64).sqrt();
-        let mut dense = [SVector::<f64, N>::zeros(); 2];
-        for (row, d) in dense.iter_mut().enumerate() {
-            for j in 0..5 {
-                *d += u[j] * H[row][j];
+        let mut dense = [SVector::<f64, N>::zeros(); 3];
+        for (row, d) in dense.iter_mut().enumerate().take(T::DENSE_ROWS) {
+            for j in 0..T::STAGES {
+                *d += u[j] * T::H[row][j];
             }
         }
         if !error.is_finite() || !all_finite(&y_new) {
@@ -402,43 +424,44 @@ impl<const N: usize> Rodas4<N> {
         })
     }
 
-    /// Stage `I` (1..=4) of a trial: its right-hand side at `y + sum_j A[I][j] U_j`, the coupling
-    /// to the earlier increments, the time-derivative term, and the solve for `U_I`. Returns the
-    /// stage's argument (for `I` = 4 the embedded solution's base `y5`).
-    #[allow(clippy::too_many_arguments)]
+    /// Stage `I` (1 to `T::STAGES - 1`) of a trial: its right-hand side at its argument (up to
+    /// `T::OWN_ROWS`: `y + sum_j A[I][j] U_j`; after it: the previous argument `prev` plus the
+    /// previous increment), the coupling to the earlier increments, the time-derivative term,
+    /// and the solve for `U_I`. Returns the stage's argument.
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     #[inline(always)]
     fn stage<S: OdeSystem<N>, const I: usize>(
         &mut self,
         sys: &S,
         lu: &SmallLu<N>,
-        u: &mut [SVector<f64, N>; 6],
+        u: &mut [SVector<f64, N>; MAX_STAGES],
         t: f64,
         y: &SVector<f64, N>,
+        prev: &SVector<f64, N>,
         h: f64,
         inv_h: f64,
         ft: &SVector<f64, N>,
     ) -> SVector<f64, N> {
-        let mut yi = *y;
-        for j in 0..I {
-            yi += u[j] * A[I][j];
-        }
+        let arg = if I <= T::OWN_ROWS {
+            let mut a = *y;
+            for j in 0..I {
+                a += u[j] * T::A[I][j];
+            }
+            a
+        } else {
+            prev + u[I - 1]
+        };
         self.stats.rhs_evals += 1;
-        let mut b = sys.rhs(t + C[I] * h, &yi);
+        let mut b = sys.rhs(t + T::C[I] * h, &arg);
         for j in 0..I {
-            b += u[j] * (CC[I][j] * inv_h);
+            b += u[j] * (T::CC[I][j] * inv_h);
         }
-        if D[I] != 0.0 {
-            b += ft * (h * D[I]);
+        if T::D[I] != 0.0 {
+            b += ft * (h * T::D[I]);
         }
         u[I] = lu.solve(&b);
-        yi
+        arg
     }
-}
-
-/// `x^(1/4)` for the order-4 step-size controller: two square roots are exact to rounding and
-/// several times cheaper than `powf` (which was 4 % of an FMU step, measured with callgrind).
-fn quartic_root(x: f64) -> f64 {
-    x.sqrt().sqrt()
 }
 
 fn all_finite<const N: usize>(v: &SVector<f64, N>) -> bool {

@@ -8,6 +8,12 @@
 
 use crate::model::{Excitation, Kinematics, Operating, Sample};
 use crate::simulation::{Simulation, DEFAULT_TOLERANCE};
+use crate::solver::Rodas5Tableau;
+
+/// The rig integrates with RODAS5: at its default tolerance 1.3x cheaper than RODAS4 for a
+/// smaller loop error, and its fourth-order continuous extension samples the loop between
+/// steps more accurately (docs/solver.md, "RODAS5 for the rig").
+type RigSimulation = Simulation<Rodas5Tableau>;
 use crate::solver::{SolverError, Stats};
 use crate::variables::{ParamError, Params};
 use serde::{Deserialize, Serialize};
@@ -274,7 +280,7 @@ pub fn run(
         amplitude: settings.amplitude,
         omega,
     };
-    let mut sim = Simulation::new(
+    let mut sim = RigSimulation::with_method(
         params,
         operating,
         excitation,
@@ -372,7 +378,7 @@ impl SlowAir {
 
     /// Records the free air at the end of a cycle, extrapolates when it can; `true` when the
     /// free air is periodic.
-    fn end_of_cycle(&mut self, sim: &mut Simulation, tolerance: f64) -> bool {
+    fn end_of_cycle(&mut self, sim: &mut RigSimulation, tolerance: f64) -> bool {
         if !self.active {
             return true;
         }

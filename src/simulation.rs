@@ -6,7 +6,9 @@ use crate::model::tensioner::{N, R};
 use crate::model::{
     BallMode, Coefficients, Excitation, Kinematics, Operating, Outputs, Sample, Tensioner,
 };
-use crate::solver::{Config, Rodas4, SolverError, Stats, StepOutcome};
+use crate::solver::{
+    Config, Rodas4, Rodas4Tableau, Rosenbrock, SolverError, Stats, StepOutcome, Tableau,
+};
 use crate::variables::{self, ParamError, Params};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -14,13 +16,14 @@ use serde::{Deserialize, Serialize};
 /// Default relative tolerance of the integrator.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
-/// Model plus integrator.
+/// Model plus integrator, RODAS4 unless `T` says otherwise (the FMU's is RODAS4, the rig's
+/// RODAS5: docs/solver.md).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Simulation {
+pub struct Simulation<T: Tableau = Rodas4Tableau> {
     params: Params,
     operating: Operating,
     system: Tensioner,
-    solver: Rodas4<N>,
+    solver: Rosenbrock<N, T>,
 }
 
 /// Everything needed to rebuild a [`Simulation`] bit for bit (the derived coefficients are
@@ -65,8 +68,50 @@ pub fn check_operating(op: &Operating) -> Result<(), ParamError> {
 }
 
 impl Simulation {
-    /// A tensioner at rest at time `t0`: chamber at supply pressure, ball seated.
+    /// A tensioner at rest at time `t0`, integrated by RODAS4: chamber at supply pressure,
+    /// ball seated.
     pub fn new(
+        params: &Params,
+        operating: Operating,
+        excitation: Excitation,
+        t0: f64,
+        rtol: f64,
+    ) -> Result<Self, ParamError> {
+        Self::with_method(params, operating, excitation, t0, rtol)
+    }
+
+    /// The serializable state.
+    pub fn state(&self) -> SimulationState {
+        SimulationState {
+            params: self.params.clone(),
+            operating: self.operating,
+            excitation: self.system.excitation,
+            mode: self.system.mode,
+            solver: self.solver.clone(),
+        }
+    }
+
+    /// Rebuilds a simulation from its state, checking the parameters again.
+    pub fn from_state(state: SimulationState) -> Result<Self, ParamError> {
+        state.params.validate()?;
+        check_operating(&state.operating)?;
+        Ok(Simulation {
+            system: Tensioner {
+                coef: Coefficients::new(&state.params, state.operating.temperature),
+                excitation: state.excitation,
+                supply_p: state.operating.supply_p,
+                mode: state.mode,
+            },
+            params: state.params,
+            operating: state.operating,
+            solver: state.solver,
+        })
+    }
+}
+
+impl<T: Tableau> Simulation<T> {
+    /// [`Simulation::new`] with the integrator's coefficients `T`.
+    pub fn with_method(
         params: &Params,
         operating: Operating,
         excitation: Excitation,
@@ -92,7 +137,7 @@ impl Simulation {
             params: params.clone(),
             operating,
             system,
-            solver: Rodas4::new(solver_config(params, rtol), t0, y0),
+            solver: Rosenbrock::new(solver_config(params, rtol), t0, y0),
         })
     }
 
@@ -214,33 +259,5 @@ impl Simulation {
     /// Start of the last step, where [`Simulation::outputs_at`] is valid from.
     pub fn last_step_start(&self) -> Option<f64> {
         self.solver.last_step_start()
-    }
-
-    /// The serializable state.
-    pub fn state(&self) -> SimulationState {
-        SimulationState {
-            params: self.params.clone(),
-            operating: self.operating,
-            excitation: self.system.excitation,
-            mode: self.system.mode,
-            solver: self.solver.clone(),
-        }
-    }
-
-    /// Rebuilds a simulation from its state, checking the parameters again.
-    pub fn from_state(state: SimulationState) -> Result<Self, ParamError> {
-        state.params.validate()?;
-        check_operating(&state.operating)?;
-        Ok(Simulation {
-            system: Tensioner {
-                coef: Coefficients::new(&state.params, state.operating.temperature),
-                excitation: state.excitation,
-                supply_p: state.operating.supply_p,
-                mode: state.mode,
-            },
-            params: state.params,
-            operating: state.operating,
-            solver: state.solver,
-        })
     }
 }

@@ -1,7 +1,7 @@
 //! LU decomposition with partial pivoting of a small dense matrix, on plain arrays.
 //!
-//! nalgebra's LU is general (permutation sequences, dynamic-size code paths); for the 3x3
-//! iteration matrix of every RODAS4 step it cost more than the model itself (measured with
+//! nalgebra's LU is general (permutation sequences, dynamic-size code paths); for the small
+//! iteration matrix of every Rosenbrock step it cost more than the model itself (measured with
 //! `perf`: 38 % of the baseline run in the stepper). This version is a few fixed-size loops
 //! the compiler unrolls; docs/solver.md has the numbers.
 

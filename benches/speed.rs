@@ -94,39 +94,32 @@ fn main() {
     );
 
     // 2. All paper cases, one core.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let cases_path = root.join("../shared/paper/reported-results.json");
-    match std::fs::read_to_string(&cases_path) {
-        Ok(text) => {
-            let cases = paper::parse_cases(&text).expect("cases parse");
-            let mut runs = Vec::new();
-            let mut steps = 0;
-            let mut rhs = 0;
-            let mut jac = 0;
-            for i in 0..20 {
-                let t = Instant::now();
-                for c in &cases {
-                    let (p, op, s) = paper::setup(&params, &c.conditions).unwrap();
-                    let res = rig::run(&p, op, &s).unwrap();
-                    if i == 0 {
-                        steps += res.stats.steps;
-                        rhs += res.stats.rhs_evals;
-                        jac += res.stats.jacobian_evals;
-                    }
-                }
-                runs.push(t.elapsed().as_secs_f64());
+    let cases = paper::published_cases();
+    let mut runs = Vec::new();
+    let mut steps = 0;
+    let mut rhs = 0;
+    let mut jac = 0;
+    for i in 0..20 {
+        let t = Instant::now();
+        for c in &cases {
+            let (p, op, s) = paper::setup(&params, &c.conditions).unwrap();
+            let res = rig::run(&p, op, &s).unwrap();
+            if i == 0 {
+                steps += res.stats.steps;
+                rhs += res.stats.rhs_evals;
+                jac += res.stats.jacobian_evals;
             }
-            println!(
-                "all {} paper cases: median {:.2} ms (one core); steps {}, RHS {}, Jacobians {}",
-                cases.len(),
-                median(runs) * 1e3,
-                steps,
-                rhs,
-                jac
-            );
         }
-        Err(e) => println!("paper cases skipped: {}: {}", cases_path.display(), e),
+        runs.push(t.elapsed().as_secs_f64());
     }
+    println!(
+        "all {} paper cases: median {:.2} ms (one core); steps {}, RHS {}, Jacobians {}",
+        cases.len(),
+        median(runs) * 1e3,
+        steps,
+        rhs,
+        jac
+    );
 
     // 3. Long run: memory stays flat.
     let mut sim = Simulation::new(
@@ -200,6 +193,7 @@ fn main() {
             }
         })
         .collect();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     scipy_peer(root, &params, r.cycles, &rust, &reference_loop);
 }
 

@@ -1,15 +1,37 @@
 #!/usr/bin/env bash
 # Builds the FMU and runs the main job on the built-in defaults: the paper's baseline case
 # (100 Hz, 0.2 mm, 0.035 mm gap, 100 degC, 0.1 % air) on the test rig, then every published
-# case of the paper. The win64 DLL is included when Debian's cross toolchain is installed
-# (fmu-pack says plainly when it is not).
+# case of the paper (built into the program from data/paper/reported-results.json). Needs
+# nothing beside the repository. The win64 DLL is included when Debian's cross toolchain is
+# installed; the last line of the packing says which platforms went into the FMU.
+#
+# The build tools' own progress lines (cargo's "Compiling ...") go to target/quickstart-build.log,
+# shown in full only when a step fails.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-cargo run --release --quiet -p fmu-pack
+mkdir -p target
+log=target/quickstart-build.log
+: >"$log"
+
+# Runs "$@" with its stderr in the log; on failure prints the log and stops.
+quietly() {
+    if ! "$@" 2>>"$log"; then
+        echo "quickstart: '$*' failed; its output:" >&2
+        cat "$log" >&2
+        exit 1
+    fi
+}
+
+echo "Building (a few minutes on a fresh machine; build output in $log) ..."
+quietly cargo build --release --quiet -p fmu-pack -p tensioner-cli
+fmu=$(quietly cargo run --release --quiet -p fmu-pack)
+# fmu-pack's own messages (win64 skipped or built, the platforms), not the compilers'.
+grep '^fmu-pack: \(win64\|platforms\)' "$log" || true
+echo "FMU: $fmu"
 echo
 cargo run --release --quiet -p tensioner-cli -- rig --plot target/baseline-loop.png
 echo
 cargo run --release --quiet -p tensioner-cli -- paper
 echo
-echo "FMU: target/fmu/HydraulicTensioner.fmu   loop plot: target/baseline-loop.png"
+echo "FMU: $fmu   loop plot: target/baseline-loop.png"

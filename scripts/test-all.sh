@@ -15,6 +15,8 @@
 #   7. the FMPy harness (tests/fmpy/run.sh): validate_fmu, simulate_fmu vs the rig
 #   8. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
 #      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min)
+#   9. the README's first command (scripts/quickstart.sh) in a copy of the repository in a
+#      fresh temporary folder with nothing beside it: the product needs no ../shared
 #
 # usage: scripts/test-all.sh [--no-win64]
 #   --no-win64  skip 3 and 5 and pack without the DLL (for machines without the cross
@@ -139,3 +141,19 @@ HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" tests/f
 
 step "FMPy under memcheck, quick, scoped to HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick)"
 HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" scripts/valgrind-fmpy.sh --quick
+
+step "README's first command in a copy of the repository with nothing beside it (scripts/quickstart.sh)"
+# The tracked files (and new, not ignored ones) of this work tree, copied into an empty
+# temporary folder: no ../shared, no target/. The build caches are shared (CARGO_TARGET_DIR,
+# WIN64_BUILD_DIR) only to save compile time; they hold no sources, and the binaries are
+# rebuilt from the copy's path, so a path fixed at build time would point into the empty folder.
+alone=$(mktemp -d)
+mkdir "$alone/HydraulicTensioner"
+git ls-files -z --cached --others --exclude-standard | while IFS= read -r -d '' f; do
+    [[ -e $f ]] && printf '%s\0' "$f"
+done | tar --null -T - -cf - | tar -xf - -C "$alone/HydraulicTensioner"
+(cd "$alone/HydraulicTensioner" &&
+    CARGO_TARGET_DIR="$target_dir" WIN64_BUILD_DIR="$target_dir/win64-build" scripts/quickstart.sh) |
+    tee "$alone/quickstart.out"
+grep -q 'worst |error|' "$alone/quickstart.out" || { echo "FAILED: quickstart printed no paper comparison" >&2; exit 1; }
+rm -rf "$alone"

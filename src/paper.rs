@@ -120,6 +120,15 @@ fn number(v: &Value, key: &str, what: &str) -> Result<f64, String> {
         .ok_or_else(|| format!("{}: missing or non-numeric \"{}\"", what, key))
 }
 
+/// The published cases of Section 3.2 as `data/paper/reported-results.json` holds them: facts
+/// of the paper, built into the library so that no binary, test or tool depends on a path.
+pub const PUBLISHED: &str = include_str!("../data/paper/reported-results.json");
+
+/// The published cases ([`PUBLISHED`]), in the file's order.
+pub fn published_cases() -> Vec<PaperCase> {
+    parse_cases(PUBLISHED).expect("data/paper/reported-results.json is checked by the tests")
+}
+
 /// Reads the cases of `reported-results.json` (the text of the file), in order.
 pub fn parse_cases(text: &str) -> Result<Vec<PaperCase>, String> {
     let root: Value = serde_json::from_str(text).map_err(|e| format!("not JSON: {}", e))?;

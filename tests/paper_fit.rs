@@ -6,33 +6,6 @@
 use hydraulic_tensioner::paper::{self, Quantity};
 use hydraulic_tensioner::param_file::ParamSet;
 
-/// The cases of `../shared/paper/reported-results.json`, copied so that the test runs where
-/// that directory is not checked out; when it is, the copy must equal it.
-const REPORTED: &str = r#"{
-  "baseline": {"frequency": 100, "amplitude": 0.2, "gap": 0.035, "supply_pressure": 0.4, "oil_temperature": 100, "air_content": 0.1},
-  "cases": [
-    {"figure": 9,  "vary": "amplitude", "amplitude": 0.05, "peak_force": 266.8},
-    {"figure": 9,  "vary": "amplitude", "amplitude": 0.10, "peak_force": 544.4},
-    {"figure": 9,  "vary": "amplitude", "amplitude": 0.15, "peak_force": 899.2},
-    {"figure": 9,  "vary": "amplitude", "amplitude": 0.20, "peak_force": 1086.3},
-    {"figure": 10, "vary": "gap", "gap": 0.025, "peak_force": 1942.3},
-    {"figure": 10, "vary": "gap", "gap": 0.035, "peak_force": 1086.3},
-    {"figure": 10, "vary": "gap", "gap": 0.045, "peak_force": 621.1},
-    {"figure": 11, "vary": "oil_temperature", "oil_temperature": 80,  "peak_force": 1634.1},
-    {"figure": 11, "vary": "oil_temperature", "oil_temperature": 100, "peak_force": 1086.3},
-    {"figure": 11, "vary": "oil_temperature", "oil_temperature": 120, "peak_force": 792.8},
-    {"figure": 12, "vary": "air_content", "air_content": 0.1, "peak_force": 1086.3},
-    {"figure": 12, "vary": "air_content", "air_content": 0.3, "peak_force": 1038.5},
-    {"figure": 12, "vary": "air_content", "air_content": 0.5, "peak_force": 985.8},
-    {"figure": 13, "vary": "gap", "gap": 0.025, "peak_pressure": 12.7},
-    {"figure": 13, "vary": "gap", "gap": 0.035, "peak_pressure": 7.6},
-    {"figure": 13, "vary": "gap", "gap": 0.045, "peak_pressure": 4.3},
-    {"figure": 14, "vary": "gap", "gap": 0.025, "peak_leakage_flow": 9207},
-    {"figure": 14, "vary": "gap", "gap": 0.035, "peak_leakage_flow": 14811},
-    {"figure": 14, "vary": "gap", "gap": 0.045, "peak_leakage_flow": 17533}
-  ]
-}"#;
-
 /// The 5 % target of the work item.
 const TARGET: f64 = 0.05;
 
@@ -51,29 +24,11 @@ fn bound(figure: u64, vary: &str, value: f64) -> f64 {
 }
 
 #[test]
-fn the_copy_of_the_reported_results_is_current() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/paper/reported-results.json"
-    );
-    let shared = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(_) => {
-            eprintln!("{} not present: the embedded copy is used", path);
-            return;
-        }
-    };
-    let a = paper::parse_cases(&shared).unwrap();
-    let b = paper::parse_cases(REPORTED).unwrap();
-    assert_eq!(a, b, "tests/paper_fit.rs's copy differs from {}", path);
-}
-
-#[test]
 fn paper_fit_reproduces_every_published_number() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/params/paper-fit.json");
     let text = std::fs::read_to_string(path).expect("params/paper-fit.json");
     let set = ParamSet::from_json(&text).expect("a valid parameter set");
-    let cases = paper::parse_cases(REPORTED).unwrap();
+    let cases = paper::published_cases();
     assert_eq!(cases.len(), 19);
     let mut failures = Vec::new();
     let mut report = String::new();

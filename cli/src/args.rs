@@ -158,7 +158,8 @@ pub struct SweepArgs {
 /// Arguments of `tensioner paper`.
 #[derive(Debug, Args)]
 pub struct PaperArgs {
-    /// The paper's cases. Default: ../shared/paper/reported-results.json from the repository root.
+    /// A cases file of the same form. Default: the published cases, built in
+    /// (data/paper/reported-results.json).
     #[arg(long, value_name = "FILE")]
     pub cases: Option<PathBuf>,
     /// Parameter set merged under each case. Default: FMU start values.

@@ -18,11 +18,11 @@ use hydraulic_tensioner::paper::{self, CaseResult, Conditions, ModelPeaks, Paper
 use hydraulic_tensioner::rig::{self, RigResult};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
-/// The cases file relative to the repository root, as the design notes name it.
-pub const DEFAULT_CASES: &str = "../shared/paper/reported-results.json";
+/// How the built-in cases are named in the output: the repository file they were built from.
+pub const BUILT_IN_CASES: &str = "data/paper/reported-results.json (built in)";
 
 /// One-line statement of the conventions, printed with the results.
 pub const CONVENTIONS: &str = "supply_pressure is gauge: supply.p = supply_pressure * 1e6 Pa + \
@@ -65,24 +65,17 @@ fn label(q: Quantity) -> &'static str {
     }
 }
 
-/// The cases file: the flag, else [`DEFAULT_CASES`] from the working directory (the
-/// repository root), else from the repository this binary was built in.
-pub fn cases_path(flag: Option<&Path>) -> Result<PathBuf> {
-    if let Some(p) = flag {
-        return Ok(p.to_path_buf());
+/// The cases to run and how to name them: the file given with `--cases`, else the published
+/// cases built into the library ([`paper::PUBLISHED`]; no path is looked up).
+pub fn cases_source(flag: Option<&Path>) -> Result<(String, String)> {
+    match flag {
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            Ok((p.display().to_string(), text))
+        }
+        None => Ok((BUILT_IN_CASES.to_string(), paper::PUBLISHED.to_string())),
     }
-    let built_in = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(DEFAULT_CASES);
-    [PathBuf::from(DEFAULT_CASES), built_in]
-        .into_iter()
-        .find(|p| p.is_file())
-        .with_context(|| {
-            format!(
-                "{} not found from the working directory or the repository; give --cases FILE",
-                DEFAULT_CASES
-            )
-        })
 }
 
 /// One case with the model's answer and the whole run (for plots).
@@ -105,10 +98,8 @@ pub fn worst(outcomes: &[Outcome]) -> Option<usize> {
 
 /// Runs `tensioner paper` up to its rendered output.
 pub fn run(a: PaperArgs) -> Result<Output> {
-    let path = cases_path(a.cases.as_deref())?;
-    let text =
-        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    let cases = paper::parse_cases(&text).map_err(|e| anyhow!("{}: {}", path.display(), e))?;
+    let (source, text) = cases_source(a.cases.as_deref())?;
+    let cases = paper::parse_cases(&text).map_err(|e| anyhow!("{}: {}", source, e))?;
     let set = config::load_set(a.params.as_deref())?;
     // The library sets each case's excitation; the numerical flags apply on top.
     let points = cases
@@ -163,11 +154,11 @@ pub fn run(a: PaperArgs) -> Result<Output> {
         None => "FMU start values".into(),
     };
     let mut out = Output::text(if a.json {
-        format::json_text(&json_value(&outcomes, &path, a.params.as_deref()))
+        format::json_text(&json_value(&outcomes, &source, a.params.as_deref()))
     } else {
         format!(
             "{}\n{} cases in {:.2} s on {} threads\n",
-            table(&outcomes, &path, &label),
+            table(&outcomes, &source, &label),
             outcomes.len(),
             elapsed.as_secs_f64(),
             pool.current_num_threads()
@@ -180,7 +171,7 @@ pub fn run(a: PaperArgs) -> Result<Output> {
 }
 
 /// The human-readable comparison.
-pub fn table(outcomes: &[Outcome], path: &Path, params_label: &str) -> String {
+pub fn table(outcomes: &[Outcome], source: &str, params_label: &str) -> String {
     let mut t = Table::new(&[
         ("fig", Align::Right),
         ("varied", Align::Left),
@@ -225,7 +216,7 @@ pub fn table(outcomes: &[Outcome], path: &Path, params_label: &str) -> String {
     };
     format!(
         "tensioner paper: {} ({} cases), parameters: {}\n{}\n\n{}\n{}",
-        path.display(),
+        source,
         outcomes.len(),
         params_label,
         CONVENTIONS,
@@ -270,17 +261,17 @@ pub struct CaseJson<'a> {
 /// The JSON shape of the comparison.
 pub fn json_value<'a>(
     outcomes: &'a [Outcome],
-    path: &Path,
+    source: &str,
     params: Option<&Path>,
 ) -> PaperJson<'a> {
     let worst = worst(outcomes);
     PaperJson {
-        cases_file: path.display().to_string(),
+        cases_file: source.to_string(),
         params_file: params.map(|p| p.display().to_string()),
         conventions: CONVENTIONS,
         units: format::Pairs(vec![
             ("peak_force", "N"),
-            ("peak_pressure", "MPa"),
+            ("peak_pressure", "MPa gauge"),
             ("peak_leakage_flow", "mm^3/s"),
         ]),
         cases: outcomes

@@ -180,8 +180,9 @@ fn rig_writes_csv_and_plots() {
     assert_eq!(dir.names(), ["loop.csv", "loop.svg", "time.png"]);
 }
 
+/// The repository's copy of the published cases, the one built into the binary.
 fn cases_file() -> PathBuf {
-    repo().join("../shared/paper/reported-results.json")
+    repo().join("data/paper/reported-results.json")
 }
 
 #[test]
@@ -189,8 +190,12 @@ fn paper_json_lists_the_cases_in_the_files_order() {
     let file: Value =
         serde_json::from_str(&std::fs::read_to_string(cases_file()).unwrap()).unwrap();
     let expected = file["cases"].as_array().unwrap();
-    // From the repository root the default path is found without --cases.
+    // Without --cases: the cases built in.
     let v = json(&["paper", "--json", "--samples-per-cycle", "100"]);
+    assert_eq!(
+        v["cases_file"],
+        "data/paper/reported-results.json (built in)"
+    );
     let cases = v["cases"].as_array().unwrap();
     assert_eq!(cases.len(), 19);
     assert_eq!(cases.len(), expected.len());
@@ -214,7 +219,7 @@ fn paper_json_lists_the_cases_in_the_files_order() {
     let base = &cases[13]["model"];
     assert!(number(base, "peak_pressure") < 1000.0);
     assert!(number(base, "peak_leakage_flow") > 100.0);
-    assert_eq!(v["units"]["peak_pressure"], "MPa");
+    assert_eq!(v["units"]["peak_pressure"], "MPa gauge");
 }
 
 #[test]
@@ -231,10 +236,11 @@ fn paper_table_states_the_conventions_and_the_worst_error() {
     assert!(text.contains("gauge"), "{}", text);
     assert!(text.contains("worst |error|"), "{}", text);
     assert_eq!(text.matches("peak force [N]").count(), 13, "{}", text);
-    // Without --cases from elsewhere: the repository the binary was built in.
+    // Without --cases from elsewhere: the built-in cases, with no file looked up.
     let o = run_in(&dir.0, &["paper", "--samples-per-cycle", "100"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(stdout(&o).matches("peak force [N]").count(), 13);
+    assert!(stdout(&o).contains("(built in)"), "{}", stdout(&o));
     let o = run(&["paper", "--cases", &dir.arg("missing.json")]);
     assert!(!o.status.success() && stderr(&o).contains("missing.json"));
 }

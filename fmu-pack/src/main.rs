@@ -158,8 +158,22 @@ fn run(args: Args) -> Result<()> {
     for name in entries.keys() {
         eprintln!("fmu-pack:   {}", name);
     }
+    eprintln!(
+        "fmu-pack: platforms in the FMU: {}",
+        platforms(&entries).join(", ")
+    );
     println!("{}", out.display());
     Ok(())
+}
+
+/// The platforms of the archive's binaries (`binaries/PLATFORM/...`), in order.
+fn platforms(entries: &archive::Entries) -> Vec<&str> {
+    let mut out: Vec<&str> = entries
+        .keys()
+        .filter_map(|name| name.strip_prefix("binaries/")?.split('/').next())
+        .collect();
+    out.dedup();
+    out
 }
 
 /// Adds `path` as `binaries/PLATFORM/<modelIdentifier>.<extension of path>`.

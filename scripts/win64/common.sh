@@ -74,7 +74,8 @@ prepare_build_dir() {
     stamp=$(cat "$BUILD_DIR/Cargo.toml" "$BUILD_DIR/Cargo.lock" | sha256sum)
     if [[ ! -d $BUILD_DIR/vendor || $(cat "$BUILD_DIR/vendor.stamp" 2>/dev/null) != "$stamp" ]]; then
         rm -f "$BUILD_DIR/vendor.stamp"
-        (cd "$BUILD_DIR" && "$MODERN_CARGO" vendor --locked vendor >/dev/null) ||
+        # --quiet: no "Vendoring ..." lines; stdout (the config snippet to add) is written below.
+        (cd "$BUILD_DIR" && "$MODERN_CARGO" vendor --quiet --locked vendor >/dev/null) ||
             die "cargo vendor failed; if the FMU crate's [package] or dependencies changed, run $WIN64_DIR/build-dll.sh --update-lock and commit scripts/win64/Cargo.lock"
         echo "$stamp" >"$BUILD_DIR/vendor.stamp"
     fi

@@ -1,4 +1,4 @@
-//! The paper's published cases (`../shared/paper/reported-results.json`) run with a parameter
+//! The paper's published cases (`data/paper/reported-results.json`, built into the library) run with a parameter
 //! set, in parallel.
 
 use anyhow::{Context, Result};
@@ -14,17 +14,6 @@ pub fn repo_root() -> PathBuf {
         .join("..")
         .canonicalize()
         .expect("the repository root exists")
-}
-
-/// The cases file, relative to the repository root as the design notes name it.
-pub const CASES_FILE: &str = "../shared/paper/reported-results.json";
-
-/// Reads the published cases, in the file's order.
-pub fn load() -> Result<Vec<PaperCase>> {
-    let path = repo_root().join(CASES_FILE);
-    let text =
-        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    paper::parse_cases(&text).map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e))
 }
 
 /// Indices of the distinct published numbers: the baseline's 1086.3 N is printed in four

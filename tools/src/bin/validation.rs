@@ -6,7 +6,7 @@
 //! ```
 //!
 //! Every number in the report is a run of the library made here; nothing is typed in but the
-//! prose. The paper's cases are read from `../shared/paper/reported-results.json`.
+//! prose. The paper's cases are those of `data/paper/reported-results.json`, built into the library.
 
 use anyhow::{Context, Result};
 use hydraulic_tensioner::model::oil;
@@ -41,7 +41,7 @@ fn main() -> Result<()> {
     let root = cases::repo_root();
     let out_dir = root.join("docs/validation");
     std::fs::create_dir_all(&out_dir)?;
-    let cases = cases::load()?;
+    let cases = hydraulic_tensioner::paper::published_cases();
     let distinct = cases::distinct(&cases);
     let readings = identify::readings();
     let unknowns = identify::unknowns();
@@ -871,7 +871,7 @@ fn document(d: &Doc) -> Result<String> {
          identifies and writes [`params/paper-fit.json`](../params/paper-fit.json), then writes this \
          file and [`docs/validation/`](validation/) (figures, CSV). Do not edit by hand: change \
          `tools/src/bin/validation.rs` or the model and regenerate. The published numbers are read \
-         from `../shared/paper/reported-results.json`; the conventions are those of `tensioner paper` \
+         from `data/paper/reported-results.json` (built into the library); the conventions are those of `tensioner paper` \
          (supply pressure read as gauge, chamber pressure compared as gauge). Every model number \
          below is a rig run (integrator tolerance 1e-8, periodic to 1e-7).\n"
     );

@@ -240,29 +240,40 @@ pub struct RigResult {
 /// Checks rig settings without running them ([`run`] does the same first), so that a caller
 /// running many experiments can refuse a bad one before starting any.
 pub fn check_settings(s: &RigSettings) -> Result<(), RigError> {
-    let bad = |what: &str, v: f64| {
+    let bad = |what: &str, v: f64, admissible: &str| {
         Err(RigError::Setting(format!(
-            "{} = {} is not admissible",
-            what, v
+            "{} = {} is not admissible: it must be {}",
+            what, v, admissible
         )))
     };
     if !(s.amplitude > 0.0 && s.amplitude < 0.05) {
-        return bad("amplitude (m)", s.amplitude);
+        return bad("amplitude (m)", s.amplitude, "in (0, 0.05)");
     }
     if !(s.frequency > 0.0 && s.frequency <= 1.0e5) {
-        return bad("frequency (Hz)", s.frequency);
+        return bad("frequency (Hz)", s.frequency, "in (0, 1e5]");
     }
     if s.samples_per_cycle < 8 {
-        return bad("samples per cycle", s.samples_per_cycle as f64);
+        return bad(
+            "samples per cycle",
+            s.samples_per_cycle as f64,
+            "at least 8",
+        );
     }
-    if s.min_cycles < 2 || s.max_cycles < s.min_cycles {
-        return bad("max cycles", s.max_cycles as f64);
+    if s.min_cycles < 2 {
+        return bad("min cycles", s.min_cycles as f64, "at least 2");
+    }
+    if s.max_cycles < s.min_cycles {
+        return bad(
+            "max cycles",
+            s.max_cycles as f64,
+            &format!("at least min cycles ({})", s.min_cycles),
+        );
     }
     if s.periodic_tolerance.is_nan() || s.periodic_tolerance <= 0.0 {
-        return bad("periodic tolerance", s.periodic_tolerance);
+        return bad("periodic tolerance", s.periodic_tolerance, "positive");
     }
     if s.min_steps_per_cycle.is_nan() || s.min_steps_per_cycle < 1.0 {
-        return bad("min steps per cycle", s.min_steps_per_cycle);
+        return bad("min steps per cycle", s.min_steps_per_cycle, "at least 1");
     }
     Ok(())
 }

@@ -45,10 +45,15 @@ pub struct ModelArgs {
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
     /// Absolute supply pressure at the check valve (Pa). Default: the file's supply.p, else the start value.
-    #[arg(long, value_name = "PA")]
+    #[arg(allow_negative_numbers = true, long, value_name = "PA")]
     pub supply_p: Option<f64>,
     /// Oil temperature (K). Default: the file's oil.T, else the start value.
-    #[arg(long, value_name = "K", conflicts_with = "temperature_c")]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "K",
+        conflicts_with = "temperature_c"
+    )]
     pub temperature: Option<f64>,
     /// Oil temperature (degC), instead of --temperature.
     #[arg(long, value_name = "DEGC", allow_hyphen_values = true)]
@@ -59,31 +64,36 @@ pub struct ModelArgs {
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
     /// Stroke amplitude (m). Default: 0.2 mm, the paper's baseline.
-    #[arg(long, value_name = "M", conflicts_with = "amplitude_mm")]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "M",
+        conflicts_with = "amplitude_mm"
+    )]
     pub amplitude: Option<f64>,
     /// Stroke amplitude (mm), instead of --amplitude.
-    #[arg(long, value_name = "MM")]
+    #[arg(allow_negative_numbers = true, long, value_name = "MM")]
     pub amplitude_mm: Option<f64>,
     /// Excitation frequency (Hz). Default: 100 Hz.
-    #[arg(long, value_name = "HZ")]
+    #[arg(allow_negative_numbers = true, long, value_name = "HZ")]
     pub frequency: Option<f64>,
     /// Relative tolerance of the integrator.
-    #[arg(long, value_name = "RTOL")]
+    #[arg(allow_negative_numbers = true, long, value_name = "RTOL")]
     pub tolerance: Option<f64>,
     /// Largest relative change between two cycles that counts as periodic steady state.
-    #[arg(long, value_name = "REL")]
+    #[arg(allow_negative_numbers = true, long, value_name = "REL")]
     pub periodic_tolerance: Option<f64>,
     /// Cycles run before periodicity is tested.
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub min_cycles: Option<usize>,
     /// Give up on periodicity after this many cycles (reported as not periodic).
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub max_cycles: Option<usize>,
     /// Loop samples per cycle (CSV rows, plot points; the energy is integrated over them).
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub samples_per_cycle: Option<usize>,
     /// Integrator steps per cycle at least (limits the step size).
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub min_steps_per_cycle: Option<f64>,
 }
 
@@ -126,7 +136,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "X", requires_all = ["from", "steps"], allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Number of values in the range, ends included.
-    #[arg(long, value_name = "N", requires_all = ["from", "to"])]
+    #[arg(allow_negative_numbers = true, long, value_name = "N", requires_all = ["from", "to"])]
     pub steps: Option<usize>,
     /// Space the range geometrically instead of evenly.
     #[arg(long, requires = "steps")]
@@ -136,7 +146,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub experiment: ExperimentArgs,
     /// Worker threads (default: one per core).
-    #[arg(long, short = 'j', value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, short = 'j', value_name = "N")]
     pub jobs: Option<usize>,
     /// Print JSON instead of the table.
     #[arg(long)]
@@ -168,7 +178,7 @@ pub struct PaperArgs {
     #[command(flatten)]
     pub numerics: NumericsArgs,
     /// Worker threads (default: one per core).
-    #[arg(long, short = 'j', value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, short = 'j', value_name = "N")]
     pub jobs: Option<usize>,
     /// Print JSON instead of the table.
     #[arg(long)]
@@ -183,16 +193,16 @@ pub struct PaperArgs {
 #[derive(Debug, Args)]
 pub struct NumericsArgs {
     /// Relative tolerance of the integrator.
-    #[arg(long, value_name = "RTOL")]
+    #[arg(allow_negative_numbers = true, long, value_name = "RTOL")]
     pub tolerance: Option<f64>,
     /// Largest relative change between two cycles that counts as periodic steady state.
-    #[arg(long, value_name = "REL")]
+    #[arg(allow_negative_numbers = true, long, value_name = "REL")]
     pub periodic_tolerance: Option<f64>,
     /// Give up on periodicity after this many cycles (reported as not periodic).
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub max_cycles: Option<usize>,
     /// Loop samples per cycle.
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub samples_per_cycle: Option<usize>,
 }
 
@@ -200,28 +210,43 @@ pub struct NumericsArgs {
 #[derive(Debug, Args)]
 pub struct GapArgs {
     /// Allowable peak plunger force (N), instead of computing it from Eq. (21).
-    #[arg(long, value_name = "N", conflicts_with_all = ["chain_tension", "theta_deg", "lt", "l"])]
+    #[arg(allow_negative_numbers = true, long, value_name = "N", conflicts_with_all = ["chain_tension", "theta_deg", "lt", "l"])]
     pub max_force: Option<f64>,
     /// Slack-side chain tension F_s (N), Eq. (21).
-    #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub chain_tension: Option<f64>,
     /// Angle theta between each slack-side strand and their resultant (deg), Eq. (21).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub theta_deg: Option<f64>,
     /// Lever arm L_t of the chain's resultant force about the guide pivot (m), Eq. (21).
-    #[arg(long, value_name = "M")]
+    #[arg(allow_negative_numbers = true, long, value_name = "M")]
     pub lt: Option<f64>,
     /// Lever arm L of the tensioner force about the guide pivot (m), Eq. (21).
-    #[arg(long, value_name = "M")]
+    #[arg(allow_negative_numbers = true, long, value_name = "M")]
     pub l: Option<f64>,
     /// Smallest gap searched (m).
-    #[arg(long, value_name = "M", default_value_t = 5.0e-6)]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "M",
+        default_value_t = 5.0e-6
+    )]
     pub gap_min: f64,
     /// Largest gap searched (m).
-    #[arg(long, value_name = "M", default_value_t = 2.0e-4)]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "M",
+        default_value_t = 2.0e-4
+    )]
     pub gap_max: f64,
     /// Stop when the bracket is this narrow, relative to the gap.
-    #[arg(long, value_name = "REL", default_value_t = 1.0e-3)]
+    #[arg(
+        allow_negative_numbers = true,
+        long,
+        value_name = "REL",
+        default_value_t = 1.0e-3
+    )]
     pub gap_tolerance: f64,
     #[command(flatten)]
     pub model: ModelArgs,

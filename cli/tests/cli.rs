@@ -482,3 +482,41 @@ fn committed_table1_is_the_generated_one() {
         table
     );
 }
+
+#[test]
+fn negative_values_get_the_real_refusal_with_the_admissible_range() {
+    for (args, names) in [
+        (
+            &["rig", "--frequency", "-100"][..],
+            ["frequency", "(0, 1e5]"],
+        ),
+        (
+            &["rig", "--amplitude", "-0.0002"][..],
+            ["amplitude", "(0, 0.05)"],
+        ),
+        (
+            &["rig", "--supply-p", "-1e5"][..],
+            ["supply.p", "outside ["],
+        ),
+        (
+            &[
+                "sweep",
+                "--param",
+                "leakage.h",
+                "--values",
+                "3e-5",
+                "--frequency",
+                "-1",
+            ][..],
+            ["frequency", "(0, 1e5]"],
+        ),
+    ] {
+        let o = run(args);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "{:?} was accepted", args);
+        assert!(!err.contains("unexpected argument"), "{:?}: {}", args, err);
+        for n in names {
+            assert!(err.contains(n), "{:?}: {:?} not in {}", args, n, err);
+        }
+    }
+}

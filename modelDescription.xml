@@ -2,7 +2,7 @@
 <fmiModelDescription
     fmiVersion="2.0"
     modelName="HydraulicTensioner"
-    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0002}"
+    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}"
     description="Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out"
     version="0.1.0"
     generationTool="hydraulic-tensioner 0.1.0 (src/model_description.rs)"
@@ -58,6 +58,15 @@
     </Unit>
     <Unit name="N.s/m">
       <BaseUnit kg="1" s="-1"/>
+      <DisplayUnit name="N.s/mm" factor="0.001"/>
+    </Unit>
+    <Unit name="Pa/m">
+      <BaseUnit kg="1" m="-2" s="-2"/>
+      <DisplayUnit name="MPa/mm" factor="1e-9"/>
+    </Unit>
+    <Unit name="Pa.s/m">
+      <BaseUnit kg="1" m="-2" s="-1"/>
+      <DisplayUnit name="MPa.s/mm" factor="1e-9"/>
     </Unit>
     <Unit name="m2/s">
       <BaseUnit m="2" s="-1"/>
@@ -144,6 +153,18 @@
     </ScalarVariable>
     <ScalarVariable name="oil.freeAir" valueReference="112" description="Free-air volume fraction of the chamber&apos;s oil at oil.airReferencePressure: oil.airContent plus released dissolved air" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.dF_ds" valueReference="120" description="Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity&apos;s derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure&apos;s response, from the integrator&apos;s sensitivities. Before the first step spring.k (a step of zero length). Not FMI&apos;s instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m" displayUnit="N/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.dF_dv" valueReference="121" description="Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure&apos;s response. Before the first step 0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.s/m" displayUnit="N.s/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="chamber.dp_ds" valueReference="122" description="Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa/m" displayUnit="MPa/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="chamber.dp_dv" valueReference="123" description="Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa.s/m" displayUnit="MPa.s/mm"/>
     </ScalarVariable>
     <ScalarVariable name="plunger.r" valueReference="1001" description="Outer radius of the plunger: hydraulic area pi r^2 (Eq. (1)) and leakage circumference 2 pi r (Eq. (6))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.005" min="0" max="0.1"/>
@@ -274,6 +295,10 @@
       <Unknown index="14"/> <!-- oil.mu -->
       <Unknown index="15"/> <!-- oil.rho -->
       <Unknown index="16"/> <!-- oil.freeAir -->
+      <Unknown index="17" dependencies=""/> <!-- plunger.dF_ds -->
+      <Unknown index="18" dependencies=""/> <!-- plunger.dF_dv -->
+      <Unknown index="19" dependencies=""/> <!-- chamber.dp_ds -->
+      <Unknown index="20" dependencies=""/> <!-- chamber.dp_dv -->
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/> <!-- plunger.F -->
@@ -288,6 +313,10 @@
       <Unknown index="14"/> <!-- oil.mu -->
       <Unknown index="15"/> <!-- oil.rho -->
       <Unknown index="16"/> <!-- oil.freeAir -->
+      <Unknown index="17"/> <!-- plunger.dF_ds -->
+      <Unknown index="18"/> <!-- plunger.dF_dv -->
+      <Unknown index="19"/> <!-- chamber.dp_ds -->
+      <Unknown index="20"/> <!-- chamber.dp_dv -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -15,7 +15,11 @@
 //!   without a `Derivatives` list, no states to list), both in `ModelVariables` order (2.2.8);
 //! - `dependencies` is left out: that means "depends on all knowns", which is true here
 //!   (the spring force of `plunger.F` depends on `plunger.s` directly, `oil.mu` on `oil.T`,
-//!   `checkValve.Q` on `supply.p`); a list that claimed less would be wrong.
+//!   `checkValve.Q` on `supply.p`); a list that claimed less would be wrong. The exception
+//!   are the step-Jacobian outputs ([`variables::STEP_JACOBIAN`]): they describe the last
+//!   communication step, no input set afterwards changes them, so their `Outputs` entries
+//!   say `dependencies=""` (depends on no input); `InitialUnknowns` keeps the default (before
+//!   the first step `plunger.dF_ds` is the parameter `spring.k`).
 //!
 //! std only (the FMU crate builds with rustc 1.63); the writer below escapes every attribute.
 
@@ -98,7 +102,9 @@ pub const UNITS: &[Unit] = &[
     unit("m3", 0, 3, 0, 0, &[du("mm3", 1e9)]),
     unit("kg", 1, 0, 0, 0, &[du("g", 1e3)]),
     unit("N/m", 1, 0, -2, 0, &[du("N/mm", 1e-3)]),
-    unit("N.s/m", 1, 0, -1, 0, &[]),
+    unit("N.s/m", 1, 0, -1, 0, &[du("N.s/mm", 1e-3)]),
+    unit("Pa/m", 1, -2, -2, 0, &[du("MPa/mm", 1e-9)]),
+    unit("Pa.s/m", 1, -2, -1, 0, &[du("MPa.s/mm", 1e-9)]),
     unit("m2/s", 0, 2, -1, 0, &[du("mm2/s", 1e6)]),
     unit("kg/m3", 1, -3, 0, 0, &[]),
     unit("Pa.s", 1, -1, -1, 0, &[du("mPa.s", 1e3)]),
@@ -265,7 +271,12 @@ pub fn model_description_xml() -> String {
     for list in ["Outputs", "InitialUnknowns"] {
         w.open(list, &[]);
         for (index, v) in indexed().filter(|(_, v)| v.causality == Causality::Output) {
-            w.empty("Unknown", &[("index", index.to_string())]);
+            let mut attrs = vec![("index", index.to_string())];
+            if list == "Outputs" && variables::STEP_JACOBIAN.contains(&v.vr) {
+                // The last step's Jacobian: no input set now changes it.
+                attrs.push(("dependencies", String::new()));
+            }
+            w.empty("Unknown", &attrs);
             w.trailing_comment(v.name);
         }
         w.close(list);

@@ -7,7 +7,8 @@ use crate::model::{
     BallMode, Coefficients, Excitation, Kinematics, Operating, Outputs, Sample, Tensioner,
 };
 use crate::solver::{
-    Config, Rodas4, Rodas4Tableau, Rosenbrock, SolverError, Stats, StepOutcome, Tableau,
+    Config, Rodas4, Rodas4Tableau, Rosenbrock, Sensitivity, SolverError, Stats, StepOutcome,
+    Tableau,
 };
 use crate::variables::{self, ParamError, Params};
 use nalgebra::SVector;
@@ -220,6 +221,23 @@ impl<T: Tableau> Simulation<T> {
     /// One integrator step towards `t_stop`.
     pub fn step(&mut self, t_stop: f64) -> Result<StepOutcome, SolverError> {
         self.solver.step(&mut self.system, t_stop)
+    }
+
+    /// [`Simulation::step`], carrying `sens`, the sensitivity of the state to the stroke and
+    /// velocity held by a [`Excitation::Polynomial`] (columns `s_k`, `v_k`), through the step:
+    /// the same steps as [`Simulation::step`], bit for bit. The rig never calls it.
+    pub fn step_with_sensitivity(
+        &mut self,
+        t_stop: f64,
+        sens: &mut Sensitivity<N, 2>,
+    ) -> Result<StepOutcome, SolverError> {
+        self.solver
+            .step_with_sensitivity(&mut self.system, t_stop, sens)
+    }
+
+    /// The state (log pressure, ball lift and velocity, free air) at the current time.
+    pub fn state_vector(&self) -> &SVector<f64, N> {
+        self.solver.state()
     }
 
     /// Integrates to `t_stop`.

@@ -326,6 +326,14 @@ pub mod vr {
     pub const OIL_RHO: u32 = 111;
     /// `oil.freeAir`.
     pub const OIL_FREE_AIR: u32 = 112;
+    /// `plunger.dF_ds`.
+    pub const PLUNGER_DF_DS: u32 = 120;
+    /// `plunger.dF_dv`.
+    pub const PLUNGER_DF_DV: u32 = 121;
+    /// `chamber.dp_ds`.
+    pub const CHAMBER_DP_DS: u32 = 122;
+    /// `chamber.dp_dv`.
+    pub const CHAMBER_DP_DV: u32 = 123;
 }
 
 // One argument per column of the table row: a struct literal would only repeat the names.
@@ -419,6 +427,23 @@ pub const OUTPUTS: &[Variable] = &[
         "Oil density at oil.T"),
     output("oil.freeAir", vr::OIL_FREE_AIR, "1", None,
         "Free-air volume fraction of the chamber's oil at oil.airReferencePressure: oil.airContent plus released dissolved air"),
+    output("plunger.dF_ds", vr::PLUNGER_DF_DS, "N/m", Some("N/mm"),
+        "Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity's derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length). Not FMI's instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)"),
+    output("plunger.dF_dv", vr::PLUNGER_DF_DV, "N.s/m", Some("N.s/mm"),
+        "Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure's response. Before the first step 0"),
+    output("chamber.dp_ds", vr::CHAMBER_DP_DS, "Pa/m", Some("MPa/mm"),
+        "Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0"),
+    output("chamber.dp_dv", vr::CHAMBER_DP_DV, "Pa.s/m", Some("MPa.s/mm"),
+        "Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0"),
+];
+
+/// The outputs that describe the last communication step rather than the current time: the
+/// step Jacobian. Setting an input does not change them.
+pub const STEP_JACOBIAN: [u32; 4] = [
+    vr::PLUNGER_DF_DS,
+    vr::PLUNGER_DF_DV,
+    vr::CHAMBER_DP_DS,
+    vr::CHAMBER_DP_DV,
 ];
 
 /// Every variable, in the order of `modelDescription.xml`: inputs, outputs, parameters.
@@ -540,4 +565,4 @@ pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 
 /// FMI instantiation token (GUID). Change it whenever a value reference, a causality or a
 /// unit in this table changes, so that importers holding an old description are refused.
-pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0002}";
+pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}";

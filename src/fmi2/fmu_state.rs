@@ -19,7 +19,7 @@
 //! numbers are written shortest-round-trip and read back exactly (serde_json's
 //! `float_roundtrip`), so a deserialized state is bit-identical to the saved one.
 
-use super::instance::{Core, Experiment, Inputs};
+use super::instance::{Core, Experiment, Inputs, StepJacobian};
 use super::state::State;
 use crate::model::Outputs;
 use crate::simulation::{Simulation, SimulationState};
@@ -31,7 +31,8 @@ pub const MAGIC: [u8; 8] = *b"HTFMUST\0";
 /// Version of the layout and payload; bump it when either changes.
 /// 2: the integrator remembers the first step after an input jump (`Rodas4::mark_discontinuity`).
 /// 3: the continuous extension has a third coefficient (zero for RODAS4; RODAS5 uses it).
-pub const FORMAT_VERSION: u32 = 3;
+/// 4: the last communication step's Jacobian (the outputs `plunger.dF_ds` ...).
+pub const FORMAT_VERSION: u32 = 4;
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 20;
 
@@ -77,6 +78,7 @@ struct Payload {
     time: f64,
     steps: u64,
     simulation: Option<SimulationState>,
+    jacobian: Option<StepJacobian>,
 }
 
 /// The serialized bytes of `state`.
@@ -92,6 +94,7 @@ pub fn serialize(state: &FmuState) -> Result<Vec<u8>, String> {
         time: core.time,
         steps: core.steps,
         simulation: core.simulation.as_ref().map(Simulation::state),
+        jacobian: core.jacobian,
     };
     let json = serde_json::to_vec(&payload)
         .map_err(|e| format!("cannot serialize the FMU state: {}", e))?;
@@ -182,10 +185,11 @@ fn core_from(p: Payload) -> Result<Core, String> {
         && e.stop_time.map_or(true, f64::is_finite)
         && e.tolerance > 0.0
         && e.tolerance < 1.0
-        && p.acceleration.map_or(true, f64::is_finite);
+        && p.acceleration.map_or(true, f64::is_finite)
+        && p.jacobian.map_or(true, |j| j.is_finite());
     if !finite {
         return Err(invalid(
-            "time, experiment or input derivative out of range".into(),
+            "time, experiment, input derivative or step Jacobian out of range".into(),
         ));
     }
     let simulation = match (running, p.simulation) {
@@ -224,5 +228,6 @@ fn core_from(p: Payload) -> Result<Core, String> {
         steps: p.steps,
         simulation,
         outputs: None::<Outputs>,
+        jacobian: p.jacobian,
     })
 }

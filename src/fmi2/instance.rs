@@ -30,10 +30,11 @@ use super::logging::Logger;
 use super::state::{self, State};
 use super::types::{fmi2Boolean, fmi2False, fmi2Status, fmi2True};
 use super::validity::Validity;
+use crate::model::tensioner::{N, Z};
 use crate::model::{chamber, plunger, BallMode, Excitation, Operating, Outputs};
 use crate::model_description::DEFAULT_TOLERANCE;
 use crate::simulation::Simulation;
-use crate::solver::StepOutcome;
+use crate::solver::{Sensitivity, StepOutcome};
 use crate::variables::{self, vr, Causality, Params, VarType, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -109,6 +110,60 @@ impl Inputs {
     }
 }
 
+/// The Jacobian of the last communication step from `t` to `t + h` with respect to the
+/// inputs it held, `plunger.s` and `plunger.v` at `t` (docs/solver.md, "The communication
+/// step's Jacobian"): the outputs `plunger.dF_ds`, `plunger.dF_dv`, `chamber.dp_ds`,
+/// `chamber.dp_dv`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepJacobian {
+    /// `d plunger.F(t+h) / d plunger.s(t)` (N/m).
+    pub df_ds: f64,
+    /// `d plunger.F(t+h) / d plunger.v(t)` (N s/m).
+    pub df_dv: f64,
+    /// `d chamber.p(t+h) / d plunger.s(t)` (Pa/m).
+    pub dp_ds: f64,
+    /// `d chamber.p(t+h) / d plunger.v(t)` (Pa s/m).
+    pub dp_dv: f64,
+}
+
+impl StepJacobian {
+    /// A step of length `tau` with the chamber pressure's sensitivities `dp_ds`, `dp_dv`: the
+    /// spring's direct terms (`F = F0 + k s(t+h) + (p - p_a) A`, `s(t+h) = s + v tau + ...`)
+    /// plus the pressure's.
+    pub fn of_step(params: &Params, tau: f64, dp_ds: f64, dp_dv: f64) -> Self {
+        let area = plunger::area(params.plunger_r);
+        StepJacobian {
+            df_ds: params.spring_k + area * dp_ds,
+            df_dv: params.spring_k * tau + area * dp_dv,
+            dp_ds,
+            dp_dv,
+        }
+    }
+
+    /// Before the first step: the limit of a step of zero length.
+    pub fn before_first_step(params: &Params) -> Self {
+        Self::of_step(params, 0.0, 0.0, 0.0)
+    }
+
+    /// The output with value reference `r`, if it is one of these.
+    pub fn by_vr(&self, r: u32) -> Option<f64> {
+        Some(match r {
+            vr::PLUNGER_DF_DS => self.df_ds,
+            vr::PLUNGER_DF_DV => self.df_dv,
+            vr::CHAMBER_DP_DS => self.dp_ds,
+            vr::CHAMBER_DP_DV => self.dp_dv,
+            _ => return None,
+        })
+    }
+
+    /// Whether every value is finite.
+    pub fn is_finite(&self) -> bool {
+        [self.df_ds, self.df_dv, self.dp_ds, self.dp_dv]
+            .iter()
+            .all(|x| x.is_finite())
+    }
+}
+
 /// What `fmi2SetupExperiment` said.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Experiment {
@@ -151,6 +206,8 @@ pub struct Core {
     pub simulation: Option<Simulation>,
     /// Outputs at `time` with the current inputs; `None` when stale.
     pub outputs: Option<Outputs>,
+    /// Jacobian of the last communication step; `None` before the first.
+    pub jacobian: Option<StepJacobian>,
 }
 
 impl Default for Core {
@@ -166,6 +223,7 @@ impl Default for Core {
             steps: 0,
             simulation: None,
             outputs: None,
+            jacobian: None,
         }
     }
 }
@@ -371,6 +429,7 @@ impl Instance {
         self.core.time = sim.time();
         self.core.outputs = Some(sim.outputs());
         self.core.simulation = Some(sim);
+        self.core.jacobian = None;
         self.core.acceleration = None;
         self.core.state = State::StepComplete;
         self.logger
@@ -424,6 +483,13 @@ impl Instance {
             } else if let Some(x) = self.core.params.get(r) {
                 variable_of_type(r, VarType::Real)?;
                 x
+            } else if variables::STEP_JACOBIAN.contains(&r) {
+                let j = self
+                    .core
+                    .jacobian
+                    .unwrap_or_else(|| StepJacobian::before_first_step(&self.core.params));
+                j.by_vr(r)
+                    .ok_or_else(|| format!("output {} has no value", r))?
             } else if variables::OUTPUTS.iter().any(|v| v.vr == r) {
                 self.outputs()?
                     .by_vr(r)
@@ -640,7 +706,8 @@ impl Instance {
         let excitation = apply_inputs(sim, &self.core.inputs, a0)?;
         let mode_before = sim.ball_mode();
         let events_before = sim.stats().events;
-        if let Err(e) = advance(sim, t_end) {
+        let mut sens = Sensitivity::zero();
+        if let Err(e) = advance(sim, t_end, &mut sens) {
             self.core.state = State::StepFailed;
             self.core.outputs = None;
             return Err(format!(
@@ -653,6 +720,24 @@ impl Instance {
         let outputs = sim.outputs();
         let events = sim.stats().events - events_before;
         let mode_after = sim.ball_mode();
+        // dp/du = p dz/du of the log-pressure state.
+        let p = outputs.pressure;
+        let jacobian = StepJacobian::of_step(
+            &self.core.params,
+            t_reached - t,
+            p * sens.s[(Z, 0)],
+            p * sens.s[(Z, 1)],
+        );
+        let mut warnings = Vec::new();
+        let jacobian = if sens.valid && jacobian.is_finite() {
+            jacobian
+        } else {
+            warnings.push(
+                "the step Jacobian could not follow the step (a grazing check-ball event): its outputs hold only the spring's direct terms for this step".to_string(),
+            );
+            StepJacobian::of_step(&self.core.params, t_reached - t, 0.0, 0.0)
+        };
+        self.core.jacobian = Some(jacobian);
         self.core.inputs.s = k.s;
         self.core.inputs.v = k.v;
         self.core.acceleration = None;
@@ -670,9 +755,11 @@ impl Instance {
                 )
             });
         }
-        let warnings =
-            self.validity
-                .check(&self.core.params, self.core.inputs.temperature, &outputs);
+        warnings.extend(self.validity.check(
+            &self.core.params,
+            self.core.inputs.temperature,
+            &outputs,
+        ));
         for w in &warnings {
             self.logger.status(
                 fmi2Status::fmi2Warning,
@@ -699,12 +786,13 @@ impl Instance {
 /// a few at most. Deterministic, unlike a clock.
 pub const MAX_INTEGRATOR_STEPS_PER_DO_STEP: u64 = 500_000;
 
-/// Integrates `sim` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`].
-fn advance(sim: &mut Simulation, t_end: f64) -> Result<(), String> {
+/// Integrates `sim` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], carrying the
+/// state's sensitivity `sens` to the step's held stroke and velocity.
+fn advance(sim: &mut Simulation, t_end: f64, sens: &mut Sensitivity<N, 2>) -> Result<(), String> {
     let work = |s: &Simulation| s.stats().steps + s.stats().rejected;
     let start = work(sim);
     while sim.time() < t_end {
-        match sim.step(t_end) {
+        match sim.step_with_sensitivity(t_end, sens) {
             Ok(StepOutcome::StopReached) => break,
             Ok(_) => {}
             Err(e) => return Err(e.to_string()),

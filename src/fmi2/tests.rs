@@ -1090,3 +1090,237 @@ fn status_queries_and_functions_not_provided() {
     assert_eq!(fmu.state(), State::StepComplete);
     assert_eq!(fmu.step(H, H), OK);
 }
+
+// ---- The communication step's Jacobian against finite differences with rollback ----
+
+use crate::model::BallMode;
+
+/// The four step-Jacobian outputs: dF/ds, dF/dv, dp/ds, dp/dv.
+fn step_jacobian(fmu: &Fmu) -> [f64; 4] {
+    let mut j = [0.0; 4];
+    for (x, &r) in j.iter_mut().zip(crate::variables::STEP_JACOBIAN.iter()) {
+        *x = fmu.get(r);
+    }
+    j
+}
+
+fn ball_mode(fmu: &Fmu) -> BallMode {
+    fmu.instance().core.simulation.as_ref().unwrap().ball_mode()
+}
+
+fn events(fmu: &Fmu) -> u64 {
+    fmu.instance().integrator_stats().unwrap().events
+}
+
+/// An instance at integrator tolerance 1e-10 (finite differences of its steps are then clean).
+fn tight() -> Fmu {
+    let fmu = Fmu::new();
+    assert_eq!(fmu.setup(Some(1e-10), 0.0, None), OK);
+    assert_eq!(fmu.enter(), OK);
+    assert_eq!(fmu.exit(), OK);
+    fmu
+}
+
+/// Steps `n` sine steps of `h` (amplitude `a`, frequency `f`) from step `k0`.
+fn drive_sine(fmu: &Fmu, a: f64, f: f64, h: f64, k0: usize, n: usize) {
+    let w = 2.0 * PI * f;
+    for k in k0..k0 + n {
+        let t = k as f64 * h;
+        let (s, v) = (a * (w * t).sin(), a * w * (w * t).cos());
+        assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v]), OK);
+        assert_eq!(fmu.step(t, h), OK, "step {}: {}", k, fmu.last_text());
+    }
+}
+
+/// The step Jacobian of a step of `h` from `t` with inputs `(s, v)`, and the same by central
+/// differences with rollback; the instance is left after the nominal step.
+fn jacobian_and_differences(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> ([f64; 4], [f64; 4]) {
+    // 1 nm of stroke, and the velocity that moves the end of the step by as much.
+    let (ds, dv) = (1e-9, 1e-9 / h);
+    let saved = fmu.get_state();
+    let mut ends = [[0.0; 2]; 4];
+    for (end, (ps, pv)) in ends
+        .iter_mut()
+        .zip([(ds, 0.0), (-ds, 0.0), (0.0, dv), (0.0, -dv)])
+    {
+        assert_eq!(fmu.set_state(saved), OK);
+        assert_eq!(
+            fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s + ps, v + pv]),
+            OK
+        );
+        assert_eq!(fmu.step(t, h), OK, "{}", fmu.last_text());
+        *end = [fmu.get(vr::PLUNGER_F), fmu.get(vr::CHAMBER_P)];
+    }
+    assert_eq!(fmu.set_state(saved), OK);
+    assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v]), OK);
+    assert_eq!(fmu.step(t, h), OK);
+    fmu.free_state(saved);
+    let fd = [
+        (ends[0][0] - ends[1][0]) / (2.0 * ds),
+        (ends[2][0] - ends[3][0]) / (2.0 * dv),
+        (ends[0][1] - ends[1][1]) / (2.0 * ds),
+        (ends[2][1] - ends[3][1]) / (2.0 * dv),
+    ];
+    (step_jacobian(fmu), fd)
+}
+
+/// What a checked step did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// Ball seated throughout (compression stroke).
+    Seated,
+    /// Ball open between seat and stop throughout (refill stroke).
+    Open,
+    /// Ball on its stop throughout.
+    AtStop,
+    /// The ball lifted off its seat or left its stop during the step (and maybe more).
+    Release,
+    /// The ball hit its seat or stop during the step, coming from between them.
+    Impact,
+}
+
+/// Largest relative error of the step Jacobian against central differences with rollback, per
+/// kind of step, over the second cycle of a sine of amplitude `a` and frequency `f` at
+/// communication steps `h` (every `every`-th step, and every step with an event).
+fn fd_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 4])> {
+    let fmu = tight();
+    let w = 2.0 * PI * f;
+    let n = (1.0 / f / h).round() as usize;
+    drive_sine(&fmu, a, f, h, 0, n);
+    let mut worst: Vec<(Kind, usize, [f64; 4])> = Vec::new();
+    for k in n..2 * n {
+        let t = k as f64 * h;
+        let (s, v) = (a * (w * t).sin(), a * w * (w * t).cos());
+        let mode = ball_mode(&fmu);
+        let saved = fmu.get_state();
+        let e0 = events(&fmu);
+        assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v]), OK);
+        assert_eq!(fmu.step(t, h), OK);
+        // A free ball's first event is an impact; a seated or stopped one's a release.
+        let kind = match (events(&fmu) == e0, mode) {
+            (true, BallMode::Seated) => Kind::Seated,
+            (true, BallMode::Free) => Kind::Open,
+            (true, BallMode::AtStop) => Kind::AtStop,
+            (false, BallMode::Free) => Kind::Impact,
+            (false, _) => Kind::Release,
+        };
+        if events(&fmu) != e0 || k % every == 0 {
+            assert_eq!(fmu.set_state(saved), OK);
+            let (j, fd) = jacobian_and_differences(&fmu, t, h, s, v);
+            // The pressure's: relative to the difference quotient with a floor of 1e-6 of
+            // k/A (k h/A), since open, dp/ds crosses zero. The force's, k + A dp/ds (k h +
+            // A dp/dv), can cancel: relative to the larger of its two terms.
+            let params = Params::default();
+            let k = params.spring_k;
+            let area = crate::model::plunger::area(params.plunger_r);
+            let scale = [
+                k.max(area * fd[2].abs()),
+                (k * h).max(area * fd[3].abs()),
+                fd[2].abs() + 1e-6 * k / area,
+                fd[3].abs() + 1e-6 * k * h / area,
+            ];
+            let mut rel = [0.0; 4];
+            for ((r, (x, d)), sc) in rel.iter_mut().zip(j.iter().zip(&fd)).zip(scale) {
+                *r = (x - d).abs() / sc;
+            }
+            match worst.iter_mut().find(|(kd, _, _)| *kd == kind) {
+                Some((_, count, w)) => {
+                    *count += 1;
+                    for (w, r) in w.iter_mut().zip(&rel) {
+                        *w = w.max(*r);
+                    }
+                }
+                None => worst.push((kind, 1, rel)),
+            }
+        }
+        fmu.free_state(saved);
+    }
+    worst
+}
+
+fn assert_within(case: &str, worst: &[(Kind, usize, [f64; 4])], kind: Kind, tol: f64) {
+    let (_, count, rel) = worst
+        .iter()
+        .find(|(k, _, _)| *k == kind)
+        .unwrap_or_else(|| panic!("{}: no {:?} step: {:?}", case, kind, worst));
+    println!(
+        "{}: {:?} ({} steps): largest relative error of dF/ds, dF/dv, dp/ds, dp/dv {:.1e} {:.1e} {:.1e} {:.1e}",
+        case, kind, count, rel[0], rel[1], rel[2], rel[3]
+    );
+    for r in rel {
+        assert!(*r < tol, "{}: {:?}: {:?} over {}", case, kind, rel, tol);
+    }
+}
+
+#[test]
+fn step_jacobian_matches_finite_differences_with_rollback_in_every_ball_mode() {
+    // The baseline sine at 1e-5 s steps: seated compression, the refill with the ball open,
+    // lift-off, the ball striking its stop (and falling back) and its seat.
+    let case = "0.2 mm, 100 Hz, 1e-5 s";
+    let worst = fd_errors(0.2e-3, 100.0, 1e-5, 20);
+    assert_within(case, &worst, Kind::Seated, 1e-4);
+    assert_within(case, &worst, Kind::Open, 1e-3);
+    assert_within(case, &worst, Kind::Release, 1e-3);
+    assert_within(case, &worst, Kind::Impact, 1e-3);
+    // A faster refill holds the ball on its stop.
+    let case = "0.4 mm, 150 Hz, 1e-5 s";
+    let worst = fd_errors(0.4e-3, 150.0, 1e-5, 20);
+    assert_within(case, &worst, Kind::AtStop, 1e-3);
+    assert_within(case, &worst, Kind::Impact, 1e-3);
+    // 1e-4 s steps: several integrator steps and events inside one communication step.
+    let case = "0.2 mm, 100 Hz, 1e-4 s";
+    let worst = fd_errors(0.2e-3, 100.0, 1e-4, 4);
+    assert_within(case, &worst, Kind::Seated, 1e-4);
+    assert_within(case, &worst, Kind::Open, 1e-3);
+    assert_within(case, &worst, Kind::Release, 1e-3);
+    assert_within(case, &worst, Kind::Impact, 1e-3);
+}
+
+#[test]
+fn step_jacobian_is_restored_bit_for_bit_by_rollback_and_serialization() {
+    let fmu = Fmu::new();
+    // Before the first step: the limit of a zero-length step.
+    let k = Params::default().spring_k;
+    assert_eq!(step_jacobian(&fmu), [k, 0.0, 0.0, 0.0]);
+    fmu.init();
+    assert_eq!(step_jacobian(&fmu), [k, 0.0, 0.0, 0.0]);
+    drive(&fmu, 0, 300);
+    let at_save = step_jacobian(&fmu);
+    let saved = fmu.get_state();
+    let bytes = fmu.serialize(saved);
+    drive(&fmu, 300, 1);
+    let first = step_jacobian(&fmu);
+    assert_ne!(first, at_save);
+    // Setting inputs after a step does not change it (dependencies="").
+    assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[1e-5, 0.3]), OK);
+    assert_eq!(step_jacobian(&fmu), first);
+    assert_eq!(fmu.set_state(saved), OK);
+    assert_eq!(
+        step_jacobian(&fmu).map(f64::to_bits),
+        at_save.map(f64::to_bits)
+    );
+    drive(&fmu, 300, 1);
+    assert_eq!(
+        step_jacobian(&fmu).map(f64::to_bits),
+        first.map(f64::to_bits)
+    );
+    let other = Fmu::new();
+    let (status, restored) = other.deserialize(&bytes);
+    assert_eq!(status, OK, "{}", other.last_text());
+    assert_eq!(other.set_state(restored), OK);
+    assert_eq!(
+        step_jacobian(&other).map(f64::to_bits),
+        at_save.map(f64::to_bits)
+    );
+    drive(&other, 300, 1);
+    assert_eq!(
+        step_jacobian(&other).map(f64::to_bits),
+        first.map(f64::to_bits)
+    );
+    // A reset forgets it.
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(other.c) }, OK);
+    assert_eq!(step_jacobian(&other), [k, 0.0, 0.0, 0.0]);
+    fmu.free_state(saved);
+    other.free_state(restored);
+}

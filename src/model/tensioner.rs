@@ -11,7 +11,7 @@ use super::check_valve::{orifice_law, BallMode, Seat};
 use super::excitation::{Excitation, Kinematics};
 use super::oil::{self, Mixture};
 use super::{chamber, leakage, plunger, relief};
-use crate::solver::OdeSystem;
+use crate::solver::{InputDerivatives, InputSensitivity, OdeSystem};
 use crate::variables::Params;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -464,6 +464,122 @@ impl OdeSystem<N> for Tensioner {
     }
 
     fn rhs_and_jacobian(&self, t: f64, y: &State) -> (State, SMatrix<f64, N, N>, State) {
+        let (rhs, jac, ft, _) = self.rhs_jacobian_inputs::<false>(t, y);
+        (rhs, jac, ft)
+    }
+
+    fn event_count(&self) -> usize {
+        match self.mode {
+            BallMode::Free => 2,
+            BallMode::Seated | BallMode::AtStop => 1,
+        }
+    }
+
+    fn event(&self, i: usize, _t: f64, y: &State) -> f64 {
+        let p = Self::pressure(y);
+        match (self.mode, i) {
+            (BallMode::Free, 0) => y[X],
+            (BallMode::Free, _) => self.coef.x_max - y[X],
+            // Seated: lifts off when the opening force becomes positive.
+            (BallMode::Seated, _) => -self.ball_force(p, 0.0, 0.0),
+            // At the stop: leaves when the net force turns towards the seat.
+            (BallMode::AtStop, _) => self.ball_force(p, self.coef.x_max, 0.0),
+        }
+    }
+
+    fn apply_event(&mut self, i: usize, t: f64, y: &mut State) {
+        self.apply_event_with_jacobian(i, t, y);
+    }
+}
+
+/// Columns of `df/du`, `u` = (stroke, velocity) held at the start of a communication step.
+pub type InputColumns = SMatrix<f64, N, 2>;
+
+/// The sensitivity to the held inputs `u = (s_k, v_k)` of an FMU's communication step: the
+/// excitation `Excitation::Polynomial` moves as `s = s_k + v_k tau (+ a tau^2/2)`, so `s_k`
+/// enters through the chamber volume and `v_k` through the volume and the swept flow `A v`.
+/// A sinusoidal excitation has no held inputs: its columns are zero.
+impl InputSensitivity<N, 2> for Tensioner {
+    fn input_derivatives(&self, t: f64, y: &State) -> InputDerivatives<N, 2> {
+        self.rhs_jacobian_inputs::<true>(t, y).3
+    }
+
+    fn event_gradient(&self, i: usize, _t: f64, y: &State) -> State {
+        let p = Self::pressure(y);
+        let dforce_dz = -self.coef.ball_area * p;
+        match (self.mode, i) {
+            (BallMode::Free, 0) => State::new(0.0, 1.0, 0.0, 0.0),
+            (BallMode::Free, _) => State::new(0.0, -1.0, 0.0, 0.0),
+            (BallMode::Seated, _) => State::new(-dforce_dz, 0.0, 0.0, 0.0),
+            (BallMode::AtStop, _) => State::new(dforce_dz, 0.0, 0.0, 0.0),
+        }
+    }
+
+    /// Every event sets the lift to a constant (seat or stop), so `dx+/dy- = 0`; the velocity
+    /// becomes `-e w` on a rebound (`dw+/dw- = -e`) and a constant otherwise; pressure and
+    /// free air pass unchanged.
+    fn apply_event_with_jacobian(
+        &mut self,
+        i: usize,
+        _t: f64,
+        y: &mut State,
+    ) -> SMatrix<f64, N, N> {
+        let c = self.coef;
+        let p = Self::pressure(y);
+        let mut d = SMatrix::<f64, N, N>::identity();
+        d[(X, X)] = 0.0;
+        d[(W, W)] = 0.0;
+        match (self.mode, i) {
+            (BallMode::Free, 0) => {
+                let rebound = -c.restitution * y[W];
+                y[X] = 0.0;
+                if rebound > STICK_SPEED {
+                    y[W] = rebound;
+                    d[(W, W)] = -c.restitution;
+                } else {
+                    y[W] = 0.0;
+                    if self.ball_force(p, 0.0, 0.0) <= 0.0 {
+                        self.mode = BallMode::Seated;
+                    }
+                }
+            }
+            (BallMode::Free, _) => {
+                let rebound = -c.restitution * y[W];
+                y[X] = c.x_max;
+                if rebound < -STICK_SPEED {
+                    y[W] = rebound;
+                    d[(W, W)] = -c.restitution;
+                } else {
+                    y[W] = 0.0;
+                    if self.ball_force(p, c.x_max, 0.0) >= 0.0 {
+                        self.mode = BallMode::AtStop;
+                    }
+                }
+            }
+            (BallMode::Seated, _) => {
+                self.mode = BallMode::Free;
+                y[X] = 0.0;
+                y[W] = 0.0;
+            }
+            (BallMode::AtStop, _) => {
+                self.mode = BallMode::Free;
+                y[X] = c.x_max;
+                y[W] = 0.0;
+            }
+        }
+        d
+    }
+}
+
+impl Tensioner {
+    /// `f`, `df/dy`, `df/dt` and, with `INPUTS`, `df/du` and its explicit time derivative
+    /// `d(df/du)/dt` at fixed `y` ([`InputSensitivity`]); without, the compiler drops them.
+    #[inline(always)]
+    fn rhs_jacobian_inputs<const INPUTS: bool>(
+        &self,
+        t: f64,
+        y: &State,
+    ) -> (State, SMatrix<f64, N, N>, State, InputDerivatives<N, 2>) {
         let c = &self.coef;
         let k = self.excitation.at(t);
         let f = self.flows(y);
@@ -523,66 +639,50 @@ impl OdeSystem<N> for Tensioner {
             jac[(W, X)] = -c.ball_k / c.ball_mass;
             jac[(W, W)] = -c.ball_c / c.ball_mass;
         }
-        (rhs, jac, State::new(dfdt_z, 0.0, 0.0, dfdt_r))
-    }
-
-    fn event_count(&self) -> usize {
-        match self.mode {
-            BallMode::Free => 2,
-            BallMode::Seated | BallMode::AtStop => 1,
-        }
-    }
-
-    fn event(&self, i: usize, _t: f64, y: &State) -> f64 {
-        let p = Self::pressure(y);
-        match (self.mode, i) {
-            (BallMode::Free, 0) => y[X],
-            (BallMode::Free, _) => self.coef.x_max - y[X],
-            // Seated: lifts off when the opening force becomes positive.
-            (BallMode::Seated, _) => -self.ball_force(p, 0.0, 0.0),
-            // At the stop: leaves when the net force turns towards the seat.
-            (BallMode::AtStop, _) => self.ball_force(p, self.coef.x_max, 0.0),
-        }
-    }
-
-    fn apply_event(&mut self, i: usize, _t: f64, y: &mut State) {
-        let c = self.coef;
-        let p = Self::pressure(y);
-        match (self.mode, i) {
-            (BallMode::Free, 0) => {
-                let rebound = -c.restitution * y[W];
-                y[X] = 0.0;
-                if rebound > STICK_SPEED {
-                    y[W] = rebound;
-                } else {
-                    y[W] = 0.0;
-                    if self.ball_force(p, 0.0, 0.0) <= 0.0 {
-                        self.mode = BallMode::Seated;
-                    }
-                }
-            }
-            (BallMode::Free, _) => {
-                let rebound = -c.restitution * y[W];
-                y[X] = c.x_max;
-                if rebound < -STICK_SPEED {
-                    y[W] = rebound;
-                } else {
-                    y[W] = 0.0;
-                    if self.ball_force(p, c.x_max, 0.0) >= 0.0 {
-                        self.mode = BallMode::AtStop;
-                    }
-                }
-            }
-            (BallMode::Seated, _) => {
-                self.mode = BallMode::Free;
-                y[X] = 0.0;
-                y[W] = 0.0;
-            }
-            (BallMode::AtStop, _) => {
-                self.mode = BallMode::Free;
-                y[X] = c.x_max;
-                y[W] = 0.0;
+        let mut inputs = InputDerivatives {
+            jac,
+            fu: InputColumns::zeros(),
+            fu_t: InputColumns::zeros(),
+            fu_y: [SMatrix::<f64, N, N>::zeros(); 2],
+        };
+        if INPUTS {
+            if let Excitation::Polynomial { t0, .. } = self.excitation {
+                let tau = t - t0;
+                // At fixed y: df/ds (through 1/V), df/dv (through A v) and their rates.
+                let sv = c.area * inv_volume * inv_volume;
+                let air_out = -a.excess * inflow * a.vm;
+                let fs = State::new(a.over_p * q * sv, 0.0, 0.0, air_out * sv);
+                let fv = State::new(a.over_p * c.area * inv_volume, 0.0, 0.0, 0.0);
+                let dsv_dt = 2.0 * sv * c.area * k.v * inv_volume;
+                let fs_t = State::new(
+                    a.over_p * (c.area * k.a * sv + q * dsv_dt),
+                    0.0,
+                    0.0,
+                    air_out * dsv_dt,
+                );
+                let fv_t = State::new(a.over_p * c.area * sv * k.v, 0.0, 0.0, 0.0);
+                inputs.fu.set_column(0, &fs);
+                inputs.fu.set_column(1, &(fs * tau + fv));
+                inputs.fu_t.set_column(0, &fs_t);
+                inputs.fu_t.set_column(1, &(fs + fs_t * tau + fv_t));
+                // Their slopes in y: d(E/p q)/dy A/V^2 for dz/ds, d(E/p)/dy A/V for dz/dv, and
+                // the air row's dr/ds = (dr/dt - rate) A/V.
+                let h_z = a.over_p * st.dln_over_p;
+                let h_r = a.over_p * dln_over_p_dr;
+                let mut fs_y = SMatrix::<f64, N, N>::zeros();
+                fs_y[(Z, Z)] = (h_z * q + a.over_p * dq_dz) * sv;
+                fs_y[(Z, X)] = a.over_p * f.d_check_valve_dx * sv;
+                fs_y[(Z, R)] = h_r * q * sv;
+                let av = c.area * inv_volume;
+                fs_y[(R, Z)] = (jac[(R, Z)] - f.p * a.rate.d_dp) * av;
+                fs_y[(R, X)] = jac[(R, X)] * av;
+                fs_y[(R, R)] = (jac[(R, R)] - a.rate.d_dr) * av;
+                let mut fv_y = SMatrix::<f64, N, N>::zeros();
+                fv_y[(Z, Z)] = h_z * av;
+                fv_y[(Z, R)] = h_r * av;
+                inputs.fu_y = [fs_y, fs_y * tau + fv_y];
             }
         }
+        (rhs, jac, State::new(dfdt_z, 0.0, 0.0, dfdt_r), inputs)
     }
 }

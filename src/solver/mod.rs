@@ -15,7 +15,7 @@ mod lu;
 mod rosenbrock;
 mod tableau;
 
-pub use rosenbrock::{Rodas4, Rodas5, Rosenbrock};
+pub use rosenbrock::{Rodas4, Rodas5, Rosenbrock, Sensitivity};
 pub use tableau::{Rodas4Tableau, Rodas5Tableau, Tableau};
 
 use nalgebra::{SMatrix, SVector};
@@ -59,6 +59,41 @@ pub trait OdeSystem<const N: usize> {
 
     /// Event `i` happened at `(t, y)`: switch the mode, map the state.
     fn apply_event(&mut self, _i: usize, _t: f64, _y: &mut SVector<f64, N>) {}
+}
+
+/// A system whose right-hand side depends on `P` inputs `u` held over the integration (an
+/// FMU's stroke and velocity at the start of a communication step), for the forward
+/// sensitivity `S = dy/du` ([`Rosenbrock::step_with_sensitivity`], docs/solver.md,
+/// "The communication step's Jacobian").
+pub trait InputSensitivity<const N: usize, const P: usize>: OdeSystem<N> {
+    /// `df/dy`, `df/du`, `d(df/du)/dt` at fixed `y` and `d(df/du)/dy` at `(t, y)`.
+    fn input_derivatives(&self, t: f64, y: &SVector<f64, N>) -> InputDerivatives<N, P>;
+
+    /// Gradient `dg_i/dy` of event function `i` at `(t, y)`; event functions must not depend
+    /// on `t` or `u` explicitly.
+    fn event_gradient(&self, i: usize, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// [`OdeSystem::apply_event`], returning the Jacobian `D = dy+/dy-` of the reset map it
+    /// applied.
+    fn apply_event_with_jacobian(
+        &mut self,
+        i: usize,
+        t: f64,
+        y: &mut SVector<f64, N>,
+    ) -> SMatrix<f64, N, N>;
+}
+
+/// The derivatives [`InputSensitivity::input_derivatives`] returns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputDerivatives<const N: usize, const P: usize> {
+    /// `df/dy`.
+    pub jac: SMatrix<f64, N, N>,
+    /// `df/du`.
+    pub fu: SMatrix<f64, N, P>,
+    /// `d(df/du)/dt` at fixed `y`.
+    pub fu_t: SMatrix<f64, N, P>,
+    /// `d(df/du_c)/dy`, one matrix per input `c`.
+    pub fu_y: [SMatrix<f64, N, N>; P],
 }
 
 /// Integrator settings; every limit has a name.

@@ -5,7 +5,7 @@ use super::events::illinois_root;
 use super::lu::SmallLu;
 use super::svector_serde;
 use super::tableau::{Rodas4Tableau, Rodas5Tableau, Tableau, MAX_STAGES};
-use super::{Config, OdeSystem, SolverError, Stats, StepOutcome, MAX_EVENTS};
+use super::{Config, InputSensitivity, OdeSystem, SolverError, Stats, StepOutcome, MAX_EVENTS};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
@@ -17,6 +17,163 @@ struct Trial<const N: usize> {
     error: f64,
     /// Dense-output coefficients of the step.
     dense: [SVector<f64, N>; 3],
+    /// The factorised `I/(h gamma) - J` of the step, for the sensitivities.
+    lu: SmallLu<N>,
+    /// The stages' arguments (stage 0: the step's start), for the sensitivities.
+    args: [SVector<f64, N>; MAX_STAGES],
+    /// The stages' increments `U_i`, for the sensitivities.
+    u: [SVector<f64, N>; MAX_STAGES],
+}
+
+/// Forward sensitivity `S = dy/du` of the state with respect to `P` inputs held over the
+/// integration, carried by [`Rosenbrock::step_with_sensitivity`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sensitivity<const N: usize, const P: usize> {
+    /// `dy/du`.
+    pub s: SMatrix<f64, N, P>,
+    /// False once a step could not carry it (an event re-step whose stages failed, or a
+    /// grazing event, where the event time does not depend smoothly on `u`); `s` is then
+    /// meaningless.
+    pub valid: bool,
+}
+
+impl<const N: usize, const P: usize> Sensitivity<N, P> {
+    /// `S = 0`: the state at the start does not depend on the inputs.
+    pub fn zero() -> Self {
+        Sensitivity {
+            s: SMatrix::zeros(),
+            valid: true,
+        }
+    }
+}
+
+/// What the stepper tells a sensitivity computation: a step taken, an event to apply.
+trait Tracker<const N: usize, S: OdeSystem<N>> {
+    /// The step of `h` from `(t0, y0)` described by `trial` was taken.
+    fn step_taken(&mut self, sys: &S, t0: f64, y0: &SVector<f64, N>, h: f64, trial: &Trial<N>);
+    /// A step was taken without its stages (the event's re-step failed).
+    fn step_lost(&mut self);
+    /// Applies event `i` at `(t, y)`.
+    fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>);
+}
+
+/// No sensitivities: the plain stepper (the rig's path).
+struct NoTracking;
+
+impl<const N: usize, S: OdeSystem<N>> Tracker<N, S> for NoTracking {
+    #[inline(always)]
+    fn step_taken(&mut self, _: &S, _: f64, _: &SVector<f64, N>, _: f64, _: &Trial<N>) {}
+    #[inline(always)]
+    fn step_lost(&mut self) {}
+    #[inline(always)]
+    fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>) {
+        sys.apply_event(i, t, y);
+    }
+}
+
+/// The sensitivities carried through each step by the method's own tableau.
+struct Tracked<'a, const N: usize, const P: usize, T: Tableau> {
+    sens: &'a mut Sensitivity<N, P>,
+    method: PhantomData<T>,
+}
+
+/// `lu^-1 b`, column by column.
+fn solve_columns<const N: usize, const P: usize>(
+    lu: &SmallLu<N>,
+    b: &SMatrix<f64, N, P>,
+) -> SMatrix<f64, N, P> {
+    let mut x = SMatrix::<f64, N, P>::zeros();
+    for c in 0..P {
+        x.set_column(c, &lu.solve(&b.column(c).into_owned()));
+    }
+    x
+}
+
+impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> Tracker<N, S>
+    for Tracked<'a, N, P, T>
+{
+    /// The variational equation `S' = J(t, y) S + df/du(t, y)` through the step by the same
+    /// tableau, step size and LU, as the method would integrate `(y, S)` together: its stages
+    /// at the stages' own points `(t0 + c_i h, Y_i)` with their Jacobians, the coupling
+    /// `d(df/du)/dy U_i` to the state's increments, and as its time derivative the explicit
+    /// one of `df/du` (docs/solver.md, "The communication step's Jacobian": what is left out,
+    /// `(dJ/dy S0) U_i` and `(dJ/dt) S0`, vanishes on the first step of a communication step).
+    // The stage index `j` picks the increment and its coefficient alike.
+    #[allow(clippy::needless_range_loop)]
+    fn step_taken(&mut self, sys: &S, t0: f64, y0: &SVector<f64, N>, h: f64, trial: &Trial<N>) {
+        if !self.sens.valid {
+            return;
+        }
+        let inv_h = 1.0 / h;
+        let s0 = self.sens.s;
+        let d0 = sys.input_derivatives(t0, y0);
+        // The coupling of stage i to the state's increment U_i: d(df/du)/dy U_i, per input.
+        let coupling = |i: usize| {
+            let mut l = SMatrix::<f64, N, P>::zeros();
+            for c in 0..P {
+                l.set_column(c, &(d0.fu_y[c] * trial.u[i]));
+            }
+            l
+        };
+        let mut v = [SMatrix::<f64, N, P>::zeros(); MAX_STAGES];
+        v[0] = solve_columns(
+            &trial.lu,
+            &(d0.jac * s0 + d0.fu + coupling(0) + d0.fu_t * (h * T::D[0])),
+        );
+        let mut arg = s0;
+        for i in 1..T::STAGES {
+            arg = if i <= T::OWN_ROWS {
+                let mut a = s0;
+                for j in 0..i {
+                    a += v[j] * T::A[i][j];
+                }
+                a
+            } else {
+                arg + v[i - 1]
+            };
+            let di = sys.input_derivatives(t0 + T::C[i] * h, &trial.args[i]);
+            let mut b = di.jac * arg + di.fu + coupling(i);
+            for j in 0..i {
+                b += v[j] * (T::CC[i][j] * inv_h);
+            }
+            if T::D[i] != 0.0 {
+                b += d0.fu_t * (h * T::D[i]);
+            }
+            v[i] = solve_columns(&trial.lu, &b);
+        }
+        let s1 = arg + v[T::STAGES - 1];
+        if s1.iter().all(|x| x.is_finite()) {
+            self.sens.s = s1;
+        } else {
+            self.sens.valid = false;
+        }
+    }
+
+    fn step_lost(&mut self) {
+        self.sens.valid = false;
+    }
+
+    /// The saltation of the sensitivity at the event: `S+ = D S- + (f+ - D f-) dt_e/du`,
+    /// `dt_e/du = -(g_y S-) / (g_y f-)`, `D` the reset map's Jacobian.
+    fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>) {
+        let f_minus = sys.rhs(t, y);
+        let g = sys.event_gradient(i, t, y);
+        let d = sys.apply_event_with_jacobian(i, t, y);
+        if !self.sens.valid {
+            return;
+        }
+        let f_plus = sys.rhs(t, y);
+        let s = self.sens.s;
+        let rate = g.dot(&f_minus);
+        let dt_du = (g.transpose() * s) * (-1.0 / rate);
+        let s_plus = d * s + (f_plus - d * f_minus) * dt_du;
+        if rate != 0.0 && s_plus.iter().all(|x| x.is_finite()) {
+            self.sens.s = s_plus;
+        } else {
+            // A grazing event (g_y f- = 0): the event time does not depend smoothly on u.
+            self.sens.valid = false;
+        }
+    }
 }
 
 /// Continuous extension of the last accepted step.
@@ -197,6 +354,31 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         sys: &mut S,
         t_stop: f64,
     ) -> Result<StepOutcome, SolverError> {
+        self.step_tracked(sys, t_stop, &mut NoTracking)
+    }
+
+    /// [`Rosenbrock::step`], carrying the sensitivity `sens` of the state with respect to the
+    /// system's held inputs through the step and its event (staggered direct method: the
+    /// steps, their sizes and their error control are those of `step`, bit for bit).
+    pub fn step_with_sensitivity<S: InputSensitivity<N, P>, const P: usize>(
+        &mut self,
+        sys: &mut S,
+        t_stop: f64,
+        sens: &mut Sensitivity<N, P>,
+    ) -> Result<StepOutcome, SolverError> {
+        let mut tracked = Tracked::<N, P, T> {
+            sens,
+            method: PhantomData,
+        };
+        self.step_tracked(sys, t_stop, &mut tracked)
+    }
+
+    fn step_tracked<S: OdeSystem<N>, K: Tracker<N, S>>(
+        &mut self,
+        sys: &mut S,
+        t_stop: f64,
+        tracker: &mut K,
+    ) -> Result<StepOutcome, SolverError> {
         let t = self.t;
         if !t_stop.is_finite() || t_stop < t {
             return Err(SolverError::BadStopTime {
@@ -269,7 +451,7 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
                     next = next.max(smooth);
                 }
                 self.h = next;
-                return Ok(self.accept(sys, &f0, &jac, &ft, h, trial, t_stop, clipped));
+                return Ok(self.accept(sys, &f0, &jac, &ft, h, trial, t_stop, clipped, tracker));
             }
             rejections += 1;
             self.stats.rejected += 1;
@@ -293,7 +475,7 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
 
     /// Takes the accepted trial, or the part of it up to the first event.
     #[allow(clippy::too_many_arguments)]
-    fn accept<S: OdeSystem<N>>(
+    fn accept<S: OdeSystem<N>, K: Tracker<N, S>>(
         &mut self,
         sys: &mut S,
         f0: &SVector<f64, N>,
@@ -303,6 +485,7 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         trial: Trial<N>,
         t_stop: f64,
         clipped: bool,
+        tracker: &mut K,
     ) -> StepOutcome {
         let t0 = self.t;
         let y0 = self.y;
@@ -339,22 +522,27 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
                 match self.trial(sys, f0, jac, ft, h_event) {
                     Some(tr) => {
                         self.dense = Some(Dense::of(t0, h_event, y0, &tr));
+                        tracker.step_taken(sys, t0, &y0, h_event, &tr);
                         tr.y_new
                     }
-                    None => dense.at(t_event),
+                    None => {
+                        tracker.step_lost();
+                        dense.at(t_event)
+                    }
                 }
             } else {
                 self.dense = None;
                 y0
             };
             let mut y = y_event;
-            sys.apply_event(i, t_event, &mut y);
+            tracker.event(sys, i, t_event, &mut y);
             self.stats.events += 1;
             self.t = t_event;
             self.y = y;
             return StepOutcome::Event(i);
         }
 
+        tracker.step_taken(sys, t0, &y0, h, &trial);
         self.dense = Some(dense);
         self.t = t1;
         self.y = trial.y_new;
@@ -387,15 +575,23 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         // increments unrolls (a loop over the stages left them as loops: 4.4 % of the rig's
         // instructions); the stages a method does not have are skipped at compile time.
         u[0] = lu.solve(&(f0 + ft * (h * T::D[0])));
+        let mut args = [y; MAX_STAGES];
         let mut arg = y;
         arg = self.stage::<S, 1>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        args[1] = arg;
         arg = self.stage::<S, 2>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        args[2] = arg;
         arg = self.stage::<S, 3>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        args[3] = arg;
         arg = self.stage::<S, 4>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        args[4] = arg;
         arg = self.stage::<S, 5>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        args[5] = arg;
         if T::STAGES > 6 {
             arg = self.stage::<S, 6>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+            args[6] = arg;
             arg = self.stage::<S, 7>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+            args[7] = arg;
         }
         // Stiffly accurate: the new solution is the last stage's argument plus its increment,
         // and that increment is the error estimate.
@@ -421,6 +617,9 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
             y_new,
             error,
             dense,
+            lu,
+            args,
+            u,
         })
     }
 

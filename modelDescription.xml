@@ -154,16 +154,16 @@
     <ScalarVariable name="oil.freeAir" valueReference="112" description="Free-air volume fraction of the chamber&apos;s oil at oil.airReferencePressure: oil.airContent plus released dissolved air" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="plunger.dF_ds" valueReference="120" description="Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity&apos;s derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure&apos;s response, from the integrator&apos;s sensitivities. Before the first step spring.k (a step of zero length). Not FMI&apos;s instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="plunger.dF_ds" valueReference="120" description="Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity&apos;s derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure&apos;s response, from the integrator&apos;s sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false. Not FMI&apos;s instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m" displayUnit="N/mm"/>
     </ScalarVariable>
-    <ScalarVariable name="plunger.dF_dv" valueReference="121" description="Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure&apos;s response. Before the first step 0" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="plunger.dF_dv" valueReference="121" description="Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure&apos;s response. Before the first step, and while stepJacobian.enabled is false, 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m" displayUnit="N.s/mm"/>
     </ScalarVariable>
-    <ScalarVariable name="chamber.dp_ds" valueReference="122" description="Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="chamber.dp_ds" valueReference="122" description="Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa/m" displayUnit="MPa/mm"/>
     </ScalarVariable>
-    <ScalarVariable name="chamber.dp_dv" valueReference="123" description="Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="chamber.dp_dv" valueReference="123" description="Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa.s/m" displayUnit="MPa.s/mm"/>
     </ScalarVariable>
     <ScalarVariable name="plunger.r" valueReference="1001" description="Outer radius of the plunger: hydraulic area pi r^2 (Eq. (1)) and leakage circumference 2 pi r (Eq. (6))" causality="parameter" variability="fixed" initial="exact">
@@ -279,6 +279,9 @@
     </ScalarVariable>
     <ScalarVariable name="relief.conductance" valueReference="1062" description="Flow gain of the open relief valve above its cracking pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3/(s.Pa)" start="1e-11" min="0" max="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="stepJacobian.enabled" valueReference="1070" description="Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU&apos;s switch for hosts that couple implicitly (it about doubles a communication step&apos;s cost)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

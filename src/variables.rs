@@ -290,6 +290,9 @@ parameters! {
     relief_conductance: 1062, "relief.conductance", Real, "m3/(s.Pa)", None, 1.0e-11, Range::NonNegative(1.0e-6),
         "Flow gain of the open relief valve above its cracking pressure",
         "Assumed example value (10 mm3/s per 0.001 MPa); used only with relief.enabled";
+    step_jacobian_enabled: 1070, "stepJacobian.enabled", Boolean, "", None, 0.0, Range::Flag,
+        "Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU's switch for hosts that couple implicitly (it about doubles a communication step's cost)",
+        "Off: a host that couples explicitly pays nothing for them (docs/solver.md)";
 }
 
 /// Value references of the inputs.
@@ -428,13 +431,13 @@ pub const OUTPUTS: &[Variable] = &[
     output("oil.freeAir", vr::OIL_FREE_AIR, "1", None,
         "Free-air volume fraction of the chamber's oil at oil.airReferencePressure: oil.airContent plus released dissolved air"),
     output("plunger.dF_ds", vr::PLUNGER_DF_DS, "N/m", Some("N/mm"),
-        "Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity's derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length). Not FMI's instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)"),
+        "Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity's derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false. Not FMI's instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)"),
     output("plunger.dF_dv", vr::PLUNGER_DF_DV, "N.s/m", Some("N.s/mm"),
-        "Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure's response. Before the first step 0"),
+        "Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure's response. Before the first step, and while stepJacobian.enabled is false, 0"),
     output("chamber.dp_ds", vr::CHAMBER_DP_DS, "Pa/m", Some("MPa/mm"),
-        "Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0"),
+        "Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0"),
     output("chamber.dp_dv", vr::CHAMBER_DP_DV, "Pa.s/m", Some("MPa.s/mm"),
-        "Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step 0"),
+        "Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0"),
 ];
 
 /// The outputs that describe the last communication step rather than the current time: the

@@ -140,6 +140,14 @@ impl StepJacobian {
         }
     }
 
+    /// While `stepJacobian.enabled` is false: not computed, zero.
+    pub const OFF: StepJacobian = StepJacobian {
+        df_ds: 0.0,
+        df_dv: 0.0,
+        dp_ds: 0.0,
+        dp_dv: 0.0,
+    };
+
     /// Before the first step: the limit of a step of zero length.
     pub fn before_first_step(params: &Params) -> Self {
         Self::of_step(params, 0.0, 0.0, 0.0)
@@ -484,10 +492,12 @@ impl Instance {
                 variable_of_type(r, VarType::Real)?;
                 x
             } else if variables::STEP_JACOBIAN.contains(&r) {
-                let j = self
-                    .core
-                    .jacobian
-                    .unwrap_or_else(|| StepJacobian::before_first_step(&self.core.params));
+                let params = &self.core.params;
+                let j = match self.core.jacobian {
+                    _ if !Params::flag(params.step_jacobian_enabled) => StepJacobian::OFF,
+                    Some(j) => j,
+                    None => StepJacobian::before_first_step(params),
+                };
                 j.by_vr(r)
                     .ok_or_else(|| format!("output {} has no value", r))?
             } else if variables::OUTPUTS.iter().any(|v| v.vr == r) {
@@ -707,7 +717,8 @@ impl Instance {
         let mode_before = sim.ball_mode();
         let events_before = sim.stats().events;
         let mut sens = Sensitivity::zero();
-        if let Err(e) = advance(sim, t_end, &mut sens) {
+        let track = Params::flag(self.core.params.step_jacobian_enabled);
+        if let Err(e) = advance(sim, t_end, track.then_some(&mut sens)) {
             self.core.state = State::StepFailed;
             self.core.outputs = None;
             return Err(format!(
@@ -729,7 +740,9 @@ impl Instance {
             p * sens.s[(Z, 1)],
         );
         let mut warnings = Vec::new();
-        let jacobian = if sens.valid && jacobian.is_finite() {
+        let jacobian = if !track {
+            StepJacobian::OFF
+        } else if sens.valid && jacobian.is_finite() {
             jacobian
         } else {
             warnings.push(
@@ -787,12 +800,20 @@ impl Instance {
 pub const MAX_INTEGRATOR_STEPS_PER_DO_STEP: u64 = 500_000;
 
 /// Integrates `sim` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], carrying the
-/// state's sensitivity `sens` to the step's held stroke and velocity.
-fn advance(sim: &mut Simulation, t_end: f64, sens: &mut Sensitivity<N, 2>) -> Result<(), String> {
+/// state's sensitivity `sens` to the step's held stroke and velocity if there is one.
+fn advance(
+    sim: &mut Simulation,
+    t_end: f64,
+    mut sens: Option<&mut Sensitivity<N, 2>>,
+) -> Result<(), String> {
     let work = |s: &Simulation| s.stats().steps + s.stats().rejected;
     let start = work(sim);
     while sim.time() < t_end {
-        match sim.step_with_sensitivity(t_end, sens) {
+        let step = match sens.as_mut() {
+            Some(sens) => sim.step_with_sensitivity(t_end, sens),
+            None => sim.step(t_end),
+        };
+        match step {
             Ok(StepOutcome::StopReached) => break,
             Ok(_) => {}
             Err(e) => return Err(e.to_string()),

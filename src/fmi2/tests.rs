@@ -1112,9 +1112,20 @@ fn events(fmu: &Fmu) -> u64 {
     fmu.instance().integrator_stats().unwrap().events
 }
 
-/// An instance at integrator tolerance 1e-10 (finite differences of its steps are then clean).
+/// `stepJacobian.enabled` := true.
+fn enable_step_jacobian(fmu: &Fmu) {
+    let r = crate::variables::by_name("stepJacobian.enabled")
+        .unwrap()
+        .vr;
+    // SAFETY: arrays of length 1.
+    assert_eq!(unsafe { fmi2SetBoolean(fmu.c, &r, 1, &fmi2True) }, OK);
+}
+
+/// An instance at integrator tolerance 1e-10 (finite differences of its steps are then clean)
+/// computing the step Jacobian.
 fn tight() -> Fmu {
     let fmu = Fmu::new();
+    enable_step_jacobian(&fmu);
     assert_eq!(fmu.setup(Some(1e-10), 0.0, None), OK);
     assert_eq!(fmu.enter(), OK);
     assert_eq!(fmu.exit(), OK);
@@ -1277,8 +1288,22 @@ fn step_jacobian_matches_finite_differences_with_rollback_in_every_ball_mode() {
 }
 
 #[test]
+fn step_jacobian_is_off_by_default_and_changes_no_step() {
+    let plain = Fmu::new();
+    plain.init();
+    let with = Fmu::new();
+    enable_step_jacobian(&with);
+    with.init();
+    // The sensitivities ride along: the solution is the same to the bit.
+    assert_eq!(bits(&drive(&plain, 0, 2000)), bits(&drive(&with, 0, 2000)));
+    assert_eq!(step_jacobian(&plain), [0.0; 4]);
+    assert!(step_jacobian(&with).iter().all(|x| *x != 0.0));
+}
+
+#[test]
 fn step_jacobian_is_restored_bit_for_bit_by_rollback_and_serialization() {
     let fmu = Fmu::new();
+    enable_step_jacobian(&fmu);
     // Before the first step: the limit of a zero-length step.
     let k = Params::default().spring_k;
     assert_eq!(step_jacobian(&fmu), [k, 0.0, 0.0, 0.0]);
@@ -1317,9 +1342,11 @@ fn step_jacobian_is_restored_bit_for_bit_by_rollback_and_serialization() {
         step_jacobian(&other).map(f64::to_bits),
         first.map(f64::to_bits)
     );
-    // A reset forgets it.
+    // A reset forgets it (and the switch).
     // SAFETY: live instance.
     assert_eq!(unsafe { fmi2Reset(other.c) }, OK);
+    assert_eq!(step_jacobian(&other), [0.0; 4]);
+    enable_step_jacobian(&other);
     assert_eq!(step_jacobian(&other), [k, 0.0, 0.0, 0.0]);
     fmu.free_state(saved);
     other.free_state(restored);

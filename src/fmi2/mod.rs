@@ -17,7 +17,8 @@
 //! What `modelDescription.xml` promises about this API ([`crate::model_description`]):
 //! variable step sizes; `canInterpolateInputs` (the derivative of `plunger.v` is used over the
 //! step); `maxOutputDerivativeOrder = 0`; no asynchronous steps; memory callbacks never called;
-//! FMU state get/set and serialization; no directional derivatives.
+//! FMU state get/set and serialization; no directional derivatives (the step Jacobian is
+//! offered as outputs instead, `plunger.dF_ds` ...: docs/solver.md).
 
 pub mod exports;
 pub mod fmu_state;

@@ -144,6 +144,35 @@ fn instance_fits_its_budget_and_steps_do_not_allocate() {
     let ((), allocations, _) = steps(400..600, 1e-4);
     assert_eq!(allocations, 0, "a 1e-4 s communication step allocated");
 
+    // With the step Jacobian (forward sensitivities through every integrator step and event)
+    // neither.
+    let tracked = Fmu::new("memory-jacobian", false);
+    let enabled = hydraulic_tensioner::variables::by_name("stepJacobian.enabled")
+        .unwrap()
+        .vr;
+    tracked.set_bool_ok(enabled, true);
+    tracked.init();
+    let tracked_events = |f: &Fmu| f.instance().integrator_stats().unwrap().events;
+    let jacobian_before = tracked_events(&tracked);
+    for k in 0..1000 {
+        host_step(&tracked, k, 1e-5, &outputs, &mut values);
+    }
+    let ((), allocations, live) = counted(|| {
+        for k in 1000..3000 {
+            host_step(&tracked, k, 1e-5, &outputs, &mut values);
+        }
+        for k in 300..500 {
+            host_step(&tracked, k, 1e-4, &outputs, &mut values);
+        }
+    });
+    assert!(tracked_events(&tracked) - jacobian_before >= 6);
+    assert_eq!(
+        allocations, 0,
+        "a communication step with the step Jacobian allocated"
+    );
+    assert_eq!(live, 0);
+    drop(tracked);
+
     let ((), _, live) = counted(move || drop(fmu));
     assert!(
         live <= -(INSTANCE_BUDGET as isize / 64),

@@ -2,7 +2,7 @@
 <fmiModelDescription
     fmiVersion="2.0"
     modelName="HydraulicTensioner"
-    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0002}"
+    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}"
     description="Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out"
     version="0.1.0"
     generationTool="hydraulic-tensioner 0.1.0 (src/model_description.rs)"
@@ -24,6 +24,7 @@
     <Unit name="m">
       <BaseUnit m="1"/>
       <DisplayUnit name="mm" factor="1000"/>
+      <DisplayUnit name="um" factor="1000000"/>
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
@@ -206,6 +207,12 @@
       <Real unit="1" start="0" min="0" max="0.95"/>
     </ScalarVariable>
     <ScalarVariable name="checkValve.reverseFlow" valueReference="1030" description="Let oil flow back to the supply while the ball is off its seat (true), or block it as Eq. (4) does (false)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="checkValve.roughness" valueReference="1031" description="Oil film left between ball and seat when they touch (combined surface roughness): the smallest gap of the squeeze film" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="2e-7" min="0" max="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="checkValve.squeezeFilm" valueReference="1032" description="Damp the ball by the squeeze film between ball and seat (true), or only by checkValve.c as Eq. (2) does (false)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="oil.nu40" valueReference="1040" description="Kinematic viscosity of the oil at 40 degC (first point of the ASTM D341 Walther line)" causality="parameter" variability="fixed" initial="exact">

@@ -78,7 +78,7 @@ const fn unit(
 
 /// Every unit the table may use, in the order of `UnitDefinitions`.
 pub const UNITS: &[Unit] = &[
-    unit("m", 0, 1, 0, 0, &[du("mm", 1e3)]),
+    unit("m", 0, 1, 0, 0, &[du("mm", 1e3), du("um", 1e6)]),
     unit("m/s", 0, 1, -1, 0, &[]),
     unit("Pa", 1, -1, -2, 0, &[du("MPa", 1e-6)]),
     unit(

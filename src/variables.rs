@@ -239,6 +239,12 @@ parameters! {
     cv_reverse_flow: 1030, "checkValve.reverseFlow", Boolean, "", None, 1.0, Range::Flag,
         "Let oil flow back to the supply while the ball is off its seat (true), or block it as Eq. (4) does (false)",
         "A real ball passes reverse flow until it seats (design notes; docs/physics.md)";
+    cv_roughness: 1031, "checkValve.roughness", Real, "m", Some("um"), 0.2e-6, Range::Positive(1.0e-4),
+        "Oil film left between ball and seat when they touch (combined surface roughness): the smallest gap of the squeeze film",
+        "Assumed: a grade G10-G28 ball (ISO 3290-1, Ra 0.02-0.05 um) on a reamed or coined seat (Ra about 0.2 um); docs/parameters.md";
+    cv_squeeze_film: 1032, "checkValve.squeezeFilm", Boolean, "", None, 1.0, Range::Flag,
+        "Damp the ball by the squeeze film between ball and seat (true), or only by checkValve.c as Eq. (2) does (false)",
+        "Reynolds squeeze film of a sphere on its seat line (Hamrock, Fundamentals of Fluid Film Lubrication); docs/physics.md";
     oil_nu40: 1040, "oil.nu40", Real, "m2/s", Some("mm2/s"), 62.0e-6, Range::Positive(1.0e-2),
         "Kinematic viscosity of the oil at 40 degC (first point of the ASTM D341 Walther line)",
         "Typical SAE 5W-30 engine oil data sheets, 55-72 mm2/s (docs/parameters.md)";
@@ -540,4 +546,4 @@ pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 
 /// FMI instantiation token (GUID). Change it whenever a value reference, a causality or a
 /// unit in this table changes, so that importers holding an old description are refused.
-pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0002}";
+pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}";

@@ -106,6 +106,11 @@ fn analytic_jacobian_matches_finite_differences() {
                 (4.9e5, 2e-4, -0.5),
                 (3e6, 4e-4, 1.0),
                 (2e7, 5e-5, 0.0),
+                // Near the seat, where the squeeze film dominates: closing (the full film)
+                // and opening (suction bounded by cavitation).
+                (4.5e5, 2e-6, -0.02),
+                (4.5e5, 2e-6, 0.02),
+                (1e5, 1e-5, 0.3),
             ] {
                 for &air in &airs {
                     check_jacobian(p, op, excitation, mode, pressure, lift, speed, air);
@@ -319,12 +324,14 @@ fn released_air_extrapolation_matches_a_long_run() {
     sim.set_max_step(1.0 / settings.frequency / settings.min_steps_per_cycle);
     let period = 1.0 / settings.frequency;
     sim.advance_to(300.0 * period).unwrap();
-    let long_air = sim.free_air();
+    // Like the rig's metrics: the largest free air and force over the cycle's samples.
+    let mut long_air = sim.free_air();
     let mut peak = f64::NEG_INFINITY;
     for k in 1..=400 {
         sim.advance_to(300.0 * period + period * k as f64 / 400.0)
             .unwrap();
         peak = peak.max(sim.outputs().force);
+        long_air = long_air.max(sim.free_air());
     }
     assert!(
         long_air > p.oil_air_content * 1.02,
@@ -332,7 +339,7 @@ fn released_air_extrapolation_matches_a_long_run() {
         long_air
     );
     assert!(
-        (fast.metrics.max_free_air / long_air - 1.0).abs() < 2e-3,
+        (fast.metrics.max_free_air / long_air - 1.0).abs() < 1e-4,
         "free air: long run {} vs extrapolated {}",
         long_air,
         fast.metrics.max_free_air
@@ -343,4 +350,79 @@ fn released_air_extrapolation_matches_a_long_run() {
         peak,
         fast.metrics.peak_force
     );
+}
+
+/// With the plunger held still, leakage drains the chamber and the check valve refills it. The
+/// squeeze film between ball and seat damps the ball so hard near its seat that it settles at
+/// the lift where the inflow equals the leakage: rest is a steady state, with no events. (With
+/// Eq. (2)'s damping alone the ball cycles, about 540 lift-offs and seatings per second:
+/// docs/physics.md.)
+#[test]
+fn at_rest_the_ball_settles_where_inflow_equals_leakage() {
+    let mut sim = Simulation::new(
+        &Params::default(),
+        baseline(),
+        Excitation::at_rest(0.0),
+        0.0,
+        1e-6,
+    )
+    .unwrap();
+    sim.advance_to(0.1).unwrap();
+    let events = sim.stats().events;
+    let first = sim.outputs();
+    for k in 1..=100 {
+        sim.advance_to(0.1 + 1e-3 * k as f64).unwrap();
+        let o = sim.outputs();
+        assert!(
+            (o.ball_lift / first.ball_lift - 1.0).abs() < 1e-6
+                && (o.pressure / first.pressure - 1.0).abs() < 1e-9,
+            "not steady at t = {}: lift {} vs {}, p {} vs {}",
+            sim.time(),
+            o.ball_lift,
+            first.ball_lift,
+            o.pressure,
+            first.pressure
+        );
+    }
+    assert_eq!(sim.stats().events, events, "events while at rest");
+    let o = sim.outputs();
+    assert!(
+        o.ball_lift > 1e-6 && o.ball_lift < 1e-4,
+        "lift {}",
+        o.ball_lift
+    );
+    assert!(
+        (o.check_valve_flow / o.leakage_flow - 1.0).abs() < 1e-6,
+        "inflow {} vs leakage {}",
+        o.check_valve_flow,
+        o.leakage_flow
+    );
+    // The pressure difference holds the ball against its spring: about F0 / A_B below supply.
+    let p = Params::default();
+    let a_b = PI * 0.25 * p.cv_d_seat * p.cv_d_seat;
+    let dp = baseline().supply_p - o.pressure;
+    let spring = p.cv_f0 + p.cv_k * o.ball_lift;
+    assert!(
+        (dp * a_b / spring - 1.0).abs() < 1e-3,
+        "{} vs {}",
+        dp * a_b,
+        spring
+    );
+}
+
+/// Slow strokes are quasi-static: from 0.1 Hz up the rig reaches its periodic cycle in a few
+/// cycles and a few hundred steps (with Eq. (2)'s damping alone, 1 Hz ran 400 cycles and
+/// 8 million steps without becoming periodic).
+#[test]
+fn slow_strokes_reach_a_periodic_cycle_quickly() {
+    for f in [0.1, 1.0, 10.0] {
+        let settings = RigSettings {
+            frequency: f,
+            ..RigSettings::default()
+        };
+        let r = rig::run(&Params::default(), baseline(), &settings).unwrap();
+        assert!(r.periodic, "{} Hz not periodic", f);
+        assert!(r.cycles <= 6, "{} Hz: {} cycles", f, r.cycles);
+        assert!(r.stats.steps < 5000, "{} Hz: {} steps", f, r.stats.steps);
+    }
 }

@@ -3,6 +3,7 @@
 
 use crate::config::ZERO_CELSIUS;
 use hydraulic_tensioner::model::Operating;
+use hydraulic_tensioner::model_description;
 use hydraulic_tensioner::rig::{LoopSample, RigResult, RigSettings};
 use hydraulic_tensioner::solver::Stats;
 use hydraulic_tensioner::variables::{VarType, PARAMETERS};
@@ -65,21 +66,17 @@ pub struct DisplayUnit {
 }
 
 impl DisplayUnit {
-    /// The conversion from `si` to `display`, if known.
+    /// The conversion from `si` to `display`, if the model description's unit table
+    /// ([`model_description::unit_by_name`], the one source of display units) offers it.
     pub fn new(si: &str, display: &'static str) -> Option<Self> {
-        let (scale, offset) = match (si, display) {
-            ("m", "mm") | ("kg", "g") | ("Pa.s", "mPa.s") => (1e3, 0.0),
-            ("m3", "mm3") | ("m3/s", "mm3/s") => (1e9, 0.0),
-            ("m2/s", "mm2/s") => (1e6, 0.0),
-            ("Pa", "MPa") => (1e-6, 0.0),
-            ("N/m", "N/mm") => (1e-3, 0.0),
-            ("K", "degC") => (1.0, -ZERO_CELSIUS),
-            _ => return None,
-        };
+        let d = model_description::unit_by_name(si)?
+            .display
+            .iter()
+            .find(|d| d.name == display)?;
         Some(DisplayUnit {
             name: display,
-            scale,
-            offset,
+            scale: d.factor,
+            offset: d.offset,
         })
     }
 

@@ -1,5 +1,6 @@
 //! The ball check valve between the supply and the chamber: ball dynamics (Eq. (2)), flow area
-//! of the lifted ball over a sharp-edged seat (Eq. (5)) and orifice flow (Eqs. (3)-(4)).
+//! of the lifted ball over a sharp-edged seat (Eq. (5)), orifice flow (Eqs. (3)-(4)) and the
+//! squeeze film that damps the ball near its seat (not in the paper: docs/physics.md).
 
 use std::f64::consts::PI;
 
@@ -51,6 +52,114 @@ impl Seat {
             return 0.0;
         }
         PI * self.sin_a * self.cos_a * (2.0 * self.r + 2.0 * x * self.sin_a)
+    }
+}
+
+/// The oil film between the ball and its seat, squeezed out as the ball closes and drawn in as
+/// it opens: a viscous force on the ball that grows without bound as the gap closes.
+///
+/// Along the seat circle (radius `a = d_seat / 2`, length `2 pi a`) the ball's meridian section
+/// is a circle of radius `r` against the cone's straight generator: locally a rigid cylinder
+/// near a plane. Reynolds' equation gives the film pressure `p(s) = -6 mu R h' / h(s)^2` with
+/// `h(s) = h + s^2 / (2 r)`, and the load per unit length `3 sqrt(2) pi mu (r / h)^(3/2) h'`
+/// (Hamrock, Schmid & Jacobson, *Fundamentals of Fluid Film Lubrication*, 2nd ed., squeeze
+/// film of a cylinder near a plane). The gap normal to the cone is `h = x sin(a) + h_r`
+/// (`h_r`: the film left at contact, `checkValve.roughness`) and the normal force acts on the
+/// axis with `sin(a)`, so the axial damping is
+///
+/// `c(x) = 6 sqrt(2) pi^2 a mu r^(3/2) sin^2(a) / h^(3/2)`.
+///
+/// A closing ball compresses the film: the full force `-c w`. An opening ball puts the film in
+/// tension, and oil does not carry tension: the film cavitates where its pressure would fall
+/// below zero absolute (the half-Sommerfeld condition of lubrication theory). The suction is
+/// then bounded by the surrounding pressure `p` acting over the film's width,
+/// `F_cav = p 2 pi a (pi/2) sqrt(2 r h) sin(a)` (`(pi/2) sqrt(2 r h)` is the width of Reynolds'
+/// pressure profile: its load over its peak), and the force is `-F_cav tanh(c w / F_cav)`: the
+/// full damping for the small motions of a ball settling at rest, the bound for a fast opening.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SqueezeFilm {
+    /// `6 sqrt(2) pi^2 a mu r^(3/2) sin^2(a)` (N s m^(1/2)).
+    gain: f64,
+    /// `2 pi a (pi/2) sqrt(2 r) sin(a)` (m^(3/2)): `F_cav = p width_gain sqrt(h)`.
+    width_gain: f64,
+    sin_a: f64,
+    h_r: f64,
+}
+
+/// The squeeze film's force on the ball (opening positive) and its slopes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FilmForce {
+    /// Force (N).
+    pub force: f64,
+    /// d force / d lift (N/m).
+    pub d_dx: f64,
+    /// d force / d ball velocity (N s/m).
+    pub d_dw: f64,
+    /// d force / d chamber pressure (N/Pa).
+    pub d_dp: f64,
+}
+
+impl SqueezeFilm {
+    /// The film of a ball of radius `r` on a seat of diameter `d_seat`, oil of dynamic viscosity
+    /// `mu`, with the film `h_r` left at contact.
+    pub fn new(r: f64, d_seat: f64, mu: f64, h_r: f64) -> Self {
+        let seat = Seat::new(r, d_seat);
+        let a = 0.5 * d_seat;
+        SqueezeFilm {
+            gain: 6.0 * 2f64.sqrt() * PI * PI * a * mu * r.powf(1.5) * seat.sin_a * seat.sin_a,
+            width_gain: 2.0 * PI * a * 0.5 * PI * (2.0 * r).sqrt() * seat.sin_a,
+            sin_a: seat.sin_a,
+            h_r,
+        }
+    }
+
+    /// No film: Eq. (2)'s damping alone.
+    pub fn none() -> Self {
+        SqueezeFilm {
+            gain: 0.0,
+            width_gain: 0.0,
+            sin_a: 0.0,
+            h_r: 1.0,
+        }
+    }
+
+    /// The force at lift `x`, ball velocity `w` and chamber pressure `p` (negative lifts, which
+    /// an integrator may try before the seat event is located, count as contact).
+    #[inline]
+    pub fn force(&self, x: f64, w: f64, p: f64) -> FilmForce {
+        if self.gain == 0.0 {
+            return FilmForce::default();
+        }
+        let dh_dx = if x > 0.0 { self.sin_a } else { 0.0 };
+        let h = x.max(0.0) * self.sin_a + self.h_r;
+        let sqrt_h = h.sqrt();
+        let c = self.gain / (h * sqrt_h);
+        let dc_dx = -1.5 * c / h * dh_dx;
+        if w <= 0.0 {
+            return FilmForce {
+                force: -c * w,
+                d_dx: -dc_dx * w,
+                d_dw: -c,
+                d_dp: 0.0,
+            };
+        }
+        // Opening: -F_cav tanh(c w / F_cav), F_cav = p g sqrt(h).
+        let f_cav = p.max(0.0) * self.width_gain * sqrt_h;
+        if f_cav <= 0.0 {
+            return FilmForce::default();
+        }
+        let u = c * w / f_cav;
+        let th = u.tanh();
+        let sech2 = 1.0 - th * th;
+        // dF/dc = -w sech2; dF/dF_cav = -(th - u sech2).
+        let df_dcav = -(th - u * sech2);
+        let dcav_dx = 0.5 * f_cav / h * dh_dx;
+        FilmForce {
+            force: -f_cav * th,
+            d_dx: -w * sech2 * dc_dx + df_dcav * dcav_dx,
+            d_dw: -c * sech2,
+            d_dp: if p > 0.0 { df_dcav * f_cav / p } else { 0.0 },
+        }
     }
 }
 

@@ -7,7 +7,7 @@
 //! [`super::air`]). The discrete mode is the ball's [`BallMode`].
 
 use super::air::Release;
-use super::check_valve::{orifice_law, BallMode, Seat};
+use super::check_valve::{orifice_law, BallMode, Seat, SqueezeFilm};
 use super::excitation::{Excitation, Kinematics};
 use super::oil::{self, Mixture};
 use super::{chamber, leakage, plunger, relief};
@@ -82,6 +82,8 @@ pub struct Coefficients {
     pub ball_f0: f64,
     /// Ball damping (N s/m).
     pub ball_c: f64,
+    /// Squeeze film between ball and seat, if modelled.
+    pub squeeze: SqueezeFilm,
     /// Maximum lift (m).
     pub x_max: f64,
     /// `Cd sqrt(2/rho)` of the orifice law.
@@ -128,6 +130,11 @@ impl Coefficients {
             ball_k: p.cv_k,
             ball_f0: p.cv_f0,
             ball_c: p.cv_c,
+            squeeze: if Params::flag(p.cv_squeeze_film) {
+                SqueezeFilm::new(p.cv_r_ball, p.cv_d_seat, mu, p.cv_roughness)
+            } else {
+                SqueezeFilm::none()
+            },
             x_max: p.cv_x_max,
             orifice_gain: p.cv_cd * (2.0 / rho).sqrt(),
             dp_transition: p.cv_dp_transition,
@@ -368,10 +375,11 @@ impl Tensioner {
     }
 
     /// Net force on the ball (N, opening positive) at pressure `p`, lift `x`, velocity `w`:
-    /// Eq. (2) with the pressure difference acting on the seat circle.
+    /// Eq. (2) with the pressure difference acting on the seat circle, and the squeeze film.
     fn ball_force(&self, p: f64, x: f64, w: f64) -> f64 {
         let c = &self.coef;
         c.ball_area * (self.supply_p - p) - c.ball_f0 - c.ball_k * x - c.ball_c * w
+            + c.squeeze.force(x, w, p).force
     }
 
     /// The quantities a rig loop records at `(t, y)`: cheaper than [`Tensioner::outputs`].
@@ -519,9 +527,10 @@ impl OdeSystem<N> for Tensioner {
             rhs[X] = y[W];
             rhs[W] = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;
             jac[(X, W)] = 1.0;
-            jac[(W, Z)] = -c.ball_area * f.p / c.ball_mass;
-            jac[(W, X)] = -c.ball_k / c.ball_mass;
-            jac[(W, W)] = -c.ball_c / c.ball_mass;
+            let film = c.squeeze.force(y[X], y[W], f.p);
+            jac[(W, Z)] = (-c.ball_area + film.d_dp) * f.p / c.ball_mass;
+            jac[(W, X)] = (-c.ball_k + film.d_dx) / c.ball_mass;
+            jac[(W, W)] = (-c.ball_c + film.d_dw) / c.ball_mass;
         }
         (rhs, jac, State::new(dfdt_z, 0.0, 0.0, dfdt_r))
     }

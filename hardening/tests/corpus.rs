@@ -74,8 +74,12 @@ fn regression_inputs_replay_clean() {
     eprintln!("regressions: {} inputs, {:?}", n, t);
     assert!(n >= 2);
     if !short_steps() {
-        // huge-step-at-rest ends on the FMU's step budget.
-        assert!(t.failed_steps >= 1, "{:?}", t);
+        // huge-step-at-rest: 1e300 s with the plunger at rest. Rest is a steady state (the
+        // squeeze film settles the ball, docs/physics.md), so the integrator's steps grow
+        // and the call completes; before, the ball cycled and the call ended on the FMU's
+        // step budget.
+        assert_eq!(t.failed_steps, 0, "{:?}", t);
+        assert!(t.steps >= 2, "{:?}", t);
     }
 }
 
@@ -413,7 +417,8 @@ fn seeds() -> Vec<(&'static str, Vec<Op>)> {
 /// Reproducers of what was found (see hardening/README.md).
 fn regressions() -> Vec<(&'static str, Vec<Op>)> {
     let mut huge = init(A);
-    // 1e300 s at rest: never returned (the ball chatters on its seat ~500 times a second).
+    // 1e300 s at rest: never returned while the ball cycled on its seat ~500 times a second
+    // (now rest is steady and the step completes).
     huge.push(Op::DoStep {
         inst: A,
         current: Cur::Exact,

@@ -2,7 +2,7 @@
 <fmiModelDescription
     fmiVersion="2.0"
     modelName="HydraulicTensioner"
-    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}"
+    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0004}"
     description="Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out"
     version="0.1.0"
     generationTool="hydraulic-tensioner 0.1.0 (src/model_description.rs)"

@@ -1767,7 +1767,7 @@ fn document(d: &Doc) -> Result<String> {
          - **The check-valve spring and preload** are assumptions (the paper gives none) and move \
          the predicted maximum by tens of hertz (section 8); so do the ball's lift and damping. A \
          drawing or a measured opening pressure would settle them.\n\
-         - **Fig. 9 at 0.15 mm** stays 5.8 % off; the paper's value is probably a misprint.\n\
+         - **Fig. 9 at 0.15 mm** stays outside 5 % (its error is in the summary); the paper's value is probably a misprint.\n\
          - **Compliance split.** Oil in the bore, housing and seal compliance and a lower oil \
          modulus are lumped into one identified bore depth; the 58 mm it comes to is long but \
          possible for a screw-in tensioner. A housing material and drawing would split it.\n\

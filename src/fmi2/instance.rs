@@ -248,6 +248,26 @@ pub fn check_volume(params: &Params, s: f64) -> Result<(), String> {
     ))
 }
 
+/// What a refused motion usually means when a host is coupled to the FMU, and what to try:
+/// a stroke or velocity far out of range comes from a coupled host gone unstable, most often
+/// an explicit coupling whose step does not resolve the body's oscillation on the oil column.
+/// Names the column's present stiffness `k = spring.k + A^2 E_Res / V` and the largest stable
+/// explicit step `2 sqrt(m / k)` for a 0.1 kg body (a centred difference of a mass on a spring).
+fn coupling_hint(params: &Params, o: &Outputs) -> String {
+    let area = plunger::area(params.plunger_r);
+    let k = params.spring_k + area * area * o.bulk_modulus / o.volume;
+    format!(
+        "; if a coupled host produced this motion, it has probably gone numerically unstable: \
+         the oil column is now a spring of {:.3e} N/m, so an explicit coupling of a body of \
+         reduced mass m is stable only for communication steps below about 2 sqrt(m / k) \
+         ({:.1e} s for 0.1 kg): use shorter steps, or couple implicitly with the step \
+         Jacobian (stepJacobian.enabled = true, outputs plunger.dF_ds and plunger.dF_dv; \
+         docs/coupling.md)",
+        k,
+        2.0 * (0.1 / k).sqrt()
+    )
+}
+
 /// The plunger motion over a step of length `h` from `inputs` with acceleration `a0`:
 /// `Err` if the stroke reaches a non-positive chamber volume anywhere on it, or if the stroke
 /// or the velocity leave their input ranges (the values at the step's end become the inputs,
@@ -557,6 +577,17 @@ impl Instance {
         self.core.outputs = None;
     }
 
+    /// [`coupling_hint`] for a refused stroke or velocity once the instance runs (empty for
+    /// other variables and before initialization, when no host is stepping it yet).
+    fn motion_hint(&self, r: u32) -> String {
+        match &self.core.simulation {
+            Some(sim) if r == vr::PLUNGER_S || r == vr::PLUNGER_V => {
+                coupling_hint(&self.core.params, &sim.outputs())
+            }
+            _ => String::new(),
+        }
+    }
+
     /// `fmi2SetReal`: Real parameters (before the run) and inputs, each range-checked; all
     /// or nothing.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
@@ -577,9 +608,9 @@ impl Instance {
                         .map_err(|e| e.to_string())?;
                 }
                 Causality::Input => {
-                    var.range
-                        .check(value)
-                        .map_err(|reason| format!("{}: {}", var.name, reason))?;
+                    var.range.check(value).map_err(|reason| {
+                        format!("{}: {}{}", var.name, reason, self.motion_hint(r))
+                    })?;
                     *inputs.slot(r).ok_or_else(|| unknown(r))? = value;
                     stroke_set |= r == vr::PLUNGER_S;
                 }
@@ -589,7 +620,8 @@ impl Instance {
             }
         }
         if stroke_set {
-            check_volume(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)?;
+            check_volume(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)
+                .map_err(|e| format!("{}{}", e, self.motion_hint(vr::PLUNGER_S)))?;
         }
         self.commit(new_params, inputs);
         Ok(())
@@ -707,7 +739,8 @@ impl Instance {
             }
         }
         let a0 = self.core.acceleration.unwrap_or(0.0);
-        check_motion(&self.core.params, &self.core.inputs, a0, t_end - t)?;
+        check_motion(&self.core.params, &self.core.inputs, a0, t_end - t)
+            .map_err(|e| format!("{}{}", e, self.motion_hint(vr::PLUNGER_S)))?;
         let sim = self
             .core
             .simulation

@@ -1024,11 +1024,21 @@ fn input_derivatives_accelerate_the_held_motion() {
     assert_eq!(fmu.step(1e-3, 1e-3), OK);
     assert!((fmu.get(vr::PLUNGER_V) - v).abs() < 1e-15);
 
-    // A held motion that would crush the chamber is refused before integrating.
+    // A held motion that would crush the chamber is refused before integrating, with what a
+    // coupled host should try: the oil column's stiffness and the explicit step it allows.
     assert_eq!(fmu.set1(vr::PLUNGER_V, 100.0), OK);
     assert_eq!(fmu.step(2e-3, 1e-3), ERROR);
+    let text = fmu.last_text();
+    assert!(text.contains("chamber volume"), "{}", text);
     assert!(
-        fmu.last_text().contains("chamber volume"),
+        text.contains("N/m") && text.contains("2 sqrt(m / k)") && text.contains("stepJacobian"),
+        "{}",
+        text
+    );
+    // A velocity out of range while running says the same.
+    assert_eq!(fmu.set1(vr::PLUNGER_V, -800.0), ERROR);
+    assert!(
+        fmu.last_text().contains("outside") && fmu.last_text().contains("unstable"),
         "{}",
         fmu.last_text()
     );
@@ -1218,22 +1228,27 @@ fn fd_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 4]
         if events(&fmu) != e0 || k % every == 0 {
             assert_eq!(fmu.set_state(saved), OK);
             let (j, fd) = jacobian_and_differences(&fmu, t, h, s, v);
-            // The pressure's: relative to the difference quotient with a floor of 1e-6 of
-            // k/A (k h/A), since open, dp/ds crosses zero. The force's, k + A dp/ds (k h +
-            // A dp/dv), can cancel: relative to the larger of its two terms.
+            // The pressure's: relative to the difference quotient with a floor of 1e-4 of
+            // k/A (k h/A), since open, dp/ds crosses zero: below the floor the pressure term
+            // moves K (C) by less than 1e-4 of the spring's, and the quotient itself resolves
+            // dp/ds only to about 0.03 Pa/m per unit in the last place of p (worst open step
+            // with the squeeze film: -18.41 against -18.54 Pa/m, 4 ulps of p apart). The
+            // force's, k + A dp/ds (k h + A dp/dv), can cancel: relative to the larger of its
+            // two terms.
             let params = Params::default();
             let k = params.spring_k;
             let area = crate::model::plunger::area(params.plunger_r);
             let scale = [
                 k.max(area * fd[2].abs()),
                 (k * h).max(area * fd[3].abs()),
-                fd[2].abs() + 1e-6 * k / area,
-                fd[3].abs() + 1e-6 * k * h / area,
+                fd[2].abs() + 1e-4 * k / area,
+                fd[3].abs() + 1e-4 * k * h / area,
             ];
             let mut rel = [0.0; 4];
             for ((r, (x, d)), sc) in rel.iter_mut().zip(j.iter().zip(&fd)).zip(scale) {
                 *r = (x - d).abs() / sc;
             }
+
             match worst.iter_mut().find(|(kd, _, _)| *kd == kind) {
                 Some((_, count, w)) => {
                     *count += 1;
@@ -1270,21 +1285,21 @@ fn step_jacobian_matches_finite_differences_with_rollback_in_every_ball_mode() {
     let case = "0.2 mm, 100 Hz, 1e-5 s";
     let worst = fd_errors(0.2e-3, 100.0, 1e-5, 20);
     assert_within(case, &worst, Kind::Seated, 1e-4);
-    assert_within(case, &worst, Kind::Open, 1e-3);
-    assert_within(case, &worst, Kind::Release, 1e-3);
-    assert_within(case, &worst, Kind::Impact, 1e-3);
+    assert_within(case, &worst, Kind::Open, 3e-4);
+    assert_within(case, &worst, Kind::Release, 3e-4);
+    assert_within(case, &worst, Kind::Impact, 3e-4);
     // A faster refill holds the ball on its stop.
     let case = "0.4 mm, 150 Hz, 1e-5 s";
     let worst = fd_errors(0.4e-3, 150.0, 1e-5, 20);
-    assert_within(case, &worst, Kind::AtStop, 1e-3);
-    assert_within(case, &worst, Kind::Impact, 1e-3);
+    assert_within(case, &worst, Kind::AtStop, 3e-4);
+    assert_within(case, &worst, Kind::Impact, 3e-4);
     // 1e-4 s steps: several integrator steps and events inside one communication step.
     let case = "0.2 mm, 100 Hz, 1e-4 s";
     let worst = fd_errors(0.2e-3, 100.0, 1e-4, 4);
     assert_within(case, &worst, Kind::Seated, 1e-4);
-    assert_within(case, &worst, Kind::Open, 1e-3);
-    assert_within(case, &worst, Kind::Release, 1e-3);
-    assert_within(case, &worst, Kind::Impact, 1e-3);
+    assert_within(case, &worst, Kind::Open, 3e-4);
+    assert_within(case, &worst, Kind::Release, 3e-4);
+    assert_within(case, &worst, Kind::Impact, 3e-4);
 }
 
 #[test]

@@ -74,7 +74,51 @@ impl<const N: usize, S: OdeSystem<N>> Tracker<N, S> for NoTracking {
 /// The sensitivities carried through each step by the method's own tableau.
 struct Tracked<'a, const N: usize, const P: usize, T: Tableau> {
     sens: &'a mut Sensitivity<N, P>,
+    /// Size of each state component (`atol / rtol`): the scale of the difference quotients
+    /// of the Jacobian along the sensitivity's columns.
+    scale: SVector<f64, N>,
     method: PhantomData<T>,
+}
+
+impl<'a, const N: usize, const P: usize, T: Tableau> Tracked<'a, N, P, T> {
+    /// The second-derivative terms of the variational stages, `(dJ/dy S0)` (one matrix per
+    /// input, to multiply the stage increments with) and `(dJ/dt) S0`: central differences of
+    /// the system's analytic Jacobian along each column of `S0` and in time. Zero, and not
+    /// computed, on the first integrator step of a communication step, where `S0 = 0`.
+    fn second_derivatives<S: OdeSystem<N>>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y0: &SVector<f64, N>,
+        h: f64,
+    ) -> Option<([SMatrix<f64, N, N>; P], SMatrix<f64, N, P>)> {
+        let s0 = &self.sens.s;
+        if s0.iter().all(|&x| x == 0.0) {
+            return None;
+        }
+        let mut dj = [SMatrix::<f64, N, N>::zeros(); P];
+        for (c, d) in dj.iter_mut().enumerate() {
+            let col = s0.column(c).into_owned();
+            // A step of about 1e-6 of each component's size along the column.
+            let reach = col
+                .iter()
+                .zip(self.scale.iter().zip(y0.iter()))
+                .map(|(&x, (&sc, &y))| x.abs() / sc.max(y.abs()))
+                .fold(0.0, f64::max);
+            if reach == 0.0 {
+                continue;
+            }
+            let eps = 1e-6 / reach;
+            let (hi, _) = sys.jacobian(t0, &(y0 + col * eps));
+            let (lo, _) = sys.jacobian(t0, &(y0 - col * eps));
+            *d = (hi - lo) * (0.5 / eps);
+        }
+        let dt = 1e-4 * h;
+        let (hi, _) = sys.jacobian(t0 + dt, y0);
+        let (lo, _) = sys.jacobian(t0 - dt, y0);
+        let jt_s0 = (hi - lo) * (0.5 / dt) * s0;
+        Some((dj, jt_s0))
+    }
 }
 
 /// `lu^-1 b`, column by column.
@@ -107,18 +151,29 @@ impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> 
         let inv_h = 1.0 / h;
         let s0 = self.sens.s;
         let d0 = sys.input_derivatives(t0, y0);
-        // The coupling of stage i to the state's increment U_i: d(df/du)/dy U_i, per input.
+        let second = self.second_derivatives(sys, t0, y0, h);
+        // The coupling of stage i to the state's increment U_i through the step's Jacobian's
+        // dependence on u: (d(df/du)/dy + dJ/dy S0) U_i, per input.
         let coupling = |i: usize| {
             let mut l = SMatrix::<f64, N, P>::zeros();
             for c in 0..P {
-                l.set_column(c, &(d0.fu_y[c] * trial.u[i]));
+                let mut m = d0.fu_y[c];
+                if let Some((dj, _)) = &second {
+                    m += dj[c];
+                }
+                l.set_column(c, &(m * trial.u[i]));
             }
             l
+        };
+        // The time derivative of df/du along the solution: d(df/du)/dt + (dJ/dt) S0.
+        let fu_t = match &second {
+            Some((_, jt_s0)) => d0.fu_t + jt_s0,
+            None => d0.fu_t,
         };
         let mut v = [SMatrix::<f64, N, P>::zeros(); MAX_STAGES];
         v[0] = solve_columns(
             &trial.lu,
-            &(d0.jac * s0 + d0.fu + coupling(0) + d0.fu_t * (h * T::D[0])),
+            &(d0.jac * s0 + d0.fu + coupling(0) + fu_t * (h * T::D[0])),
         );
         let mut arg = s0;
         for i in 1..T::STAGES {
@@ -137,7 +192,7 @@ impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> 
                 b += v[j] * (T::CC[i][j] * inv_h);
             }
             if T::D[i] != 0.0 {
-                b += d0.fu_t * (h * T::D[i]);
+                b += fu_t * (h * T::D[i]);
             }
             v[i] = solve_columns(&trial.lu, &b);
         }
@@ -368,6 +423,7 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
     ) -> Result<StepOutcome, SolverError> {
         let mut tracked = Tracked::<N, P, T> {
             sens,
+            scale: self.config.atol / self.config.rtol,
             method: PhantomData,
         };
         self.step_tracked(sys, t_stop, &mut tracked)

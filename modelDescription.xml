@@ -113,8 +113,8 @@
     <ScalarVariable name="plunger.v" valueReference="2" description="Plunger velocity d(plunger.s)/dt (compression positive)" causality="input" variability="continuous">
       <Real unit="m/s" start="0" min="-100" max="100"/>
     </ScalarVariable>
-    <ScalarVariable name="supply.p" valueReference="3" description="Absolute oil supply pressure at the check-valve inlet, P_e of Eqs. (2)-(3)" causality="input" variability="continuous">
-      <Real unit="Pa" displayUnit="MPa" start="501325" min="0" max="1e8"/>
+    <ScalarVariable name="supply.p" valueReference="3" description="Absolute oil supply pressure at the check-valve inlet, P_e of Eqs. (2)-(3); at least 1 kPa (a liquid supply)" causality="input" variability="continuous">
+      <Real unit="Pa" displayUnit="MPa" start="501325" min="1000" max="1e8"/>
     </ScalarVariable>
     <ScalarVariable name="oil.T" valueReference="4" description="Oil temperature" causality="input" variability="continuous">
       <Real unit="K" displayUnit="degC" start="373.15" min="223.15" max="473.15"/>

@@ -38,6 +38,9 @@ pub struct RigSettings {
     pub solver_tolerance: f64,
     /// Integrator steps per cycle at least (limits the step size).
     pub min_steps_per_cycle: f64,
+    /// Integrator steps the whole run may take: past them it stops with
+    /// [`RigError::Budget`] (a stated bound instead of a run that seems to hang).
+    pub max_steps: u64,
 }
 
 impl Default for RigSettings {
@@ -52,9 +55,14 @@ impl Default for RigSettings {
             periodic_tolerance: 1e-5,
             solver_tolerance: DEFAULT_TOLERANCE,
             min_steps_per_cycle: 32.0,
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 }
+
+/// The rig's default step budget: about 2-3 s of computing on one core (a periodic cycle from
+/// 0.1 Hz to 400 Hz takes a few hundred to a few thousand steps).
+pub const DEFAULT_MAX_STEPS: u64 = 2_000_000;
 
 /// A rig setting that cannot be run.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,6 +73,8 @@ pub enum RigError {
     Solver(SolverError),
     /// A rig setting is not admissible.
     Setting(String),
+    /// The run used up its step budget ([`RigSettings::max_steps`]).
+    Budget(String),
 }
 
 impl std::fmt::Display for RigError {
@@ -72,7 +82,7 @@ impl std::fmt::Display for RigError {
         match self {
             RigError::Param(e) => write!(f, "{}", e),
             RigError::Solver(e) => write!(f, "{}", e),
-            RigError::Setting(s) => write!(f, "{}", s),
+            RigError::Setting(s) | RigError::Budget(s) => write!(f, "{}", s),
         }
     }
 }
@@ -235,6 +245,9 @@ pub struct RigResult {
     pub loop_samples: Vec<LoopSample>,
     /// Integrator work for the whole run.
     pub stats: Stats,
+    /// Where the periodic cycle leaves the model's range of validity
+    /// ([`crate::model::validity`]); empty when it stays inside.
+    pub warnings: Vec<String>,
 }
 
 /// Checks rig settings without running them ([`run`] does the same first), so that a caller
@@ -275,6 +288,9 @@ pub fn check_settings(s: &RigSettings) -> Result<(), RigError> {
     if s.min_steps_per_cycle.is_nan() || s.min_steps_per_cycle < 1.0 {
         return bad("min steps per cycle", s.min_steps_per_cycle, "at least 1");
     }
+    if s.max_steps < 1 {
+        return bad("max steps", s.max_steps as f64, "at least 1");
+    }
     Ok(())
 }
 
@@ -284,7 +300,21 @@ pub fn run(
     operating: Operating,
     settings: &RigSettings,
 ) -> Result<RigResult, RigError> {
+    run_observed(params, operating, settings, &mut |_, _| {})
+}
+
+/// [`run`], calling `observe(cycles done, the last cycle's metrics)` after every cycle (for a
+/// progress display).
+pub fn run_observed(
+    params: &Params,
+    operating: Operating,
+    settings: &RigSettings,
+    observe: &mut dyn FnMut(usize, &CycleMetrics),
+) -> Result<RigResult, RigError> {
     check_settings(settings)?;
+    // The stroke reaches +amplitude: the chamber must be left at the deepest point.
+    crate::model::chamber::check_stroke(params, settings.amplitude)
+        .map_err(|e| RigError::Setting(format!("amplitude {} m: {}", settings.amplitude, e)))?;
     let omega = 2.0 * PI * settings.frequency;
     let period = 1.0 / settings.frequency;
     let excitation = Excitation::Sine {
@@ -324,6 +354,18 @@ pub fn run(
         let mut k = 1;
         while sim.time() < t_end {
             sim.step(t_end)?;
+            let steps = sim.stats().steps;
+            if steps >= settings.max_steps {
+                return Err(RigError::Budget(format!(
+                    "stopped after {} integrator steps (the budget, --max-steps) in cycle {} \
+                     of {} at t = {:.6} s, not yet periodic; raise the budget, or lower \
+                     --min-steps-per-cycle or the tolerance",
+                    steps,
+                    cycle + 1,
+                    settings.max_cycles,
+                    sim.time()
+                )));
+            }
             let now = sim.time();
             // Loop samples inside the step just taken, from the continuous extension.
             while k <= n {
@@ -346,6 +388,7 @@ pub fn run(
             .last()
             .map(|prev: &CycleMetrics| metrics.change_from(prev));
         history.push(metrics);
+        observe(history.len(), &metrics);
         let air_settled = air.end_of_cycle(&mut sim, settings.periodic_tolerance);
         if cycle + 1 >= settings.min_cycles
             && air_settled
@@ -355,7 +398,21 @@ pub fn run(
             break;
         }
     }
+    let last = *history.last().expect("at least min_cycles cycles run");
+    let coef = crate::model::Coefficients::new(params, operating.temperature);
+    let warnings = crate::model::validity::Validity::default().check_extremes(
+        params,
+        operating.temperature,
+        &crate::model::validity::Extremes {
+            max_pressure: last.peak_pressure,
+            min_pressure: last.min_pressure,
+            max_leakage_flow: last.peak_leakage_flow.abs(),
+            mu: coef.mu,
+            rho: coef.rho,
+        },
+    );
     Ok(RigResult {
+        warnings,
         settings: *settings,
         operating,
         cycles: history.len(),

@@ -402,8 +402,10 @@ pub const INPUTS: &[Variable] = &[
     input("plunger.v", vr::PLUNGER_V, "m/s", None, 0.0, Range::Closed(-100.0, 100.0),
         "Plunger velocity d(plunger.s)/dt (compression positive)",
         "At rest"),
-    input("supply.p", vr::SUPPLY_P, "Pa", Some("MPa"), 501_325.0, Range::NonNegative(1.0e8),
-        "Absolute oil supply pressure at the check-valve inlet, P_e of Eqs. (2)-(3)",
+    // At least 1 kPa absolute: below it a liquid supply cannot exist (the oil's dissolved air
+    // and light ends boil off; the model's cavitation limit, model::validity).
+    input("supply.p", vr::SUPPLY_P, "Pa", Some("MPa"), 501_325.0, Range::Closed(1.0e3, 1.0e8),
+        "Absolute oil supply pressure at the check-valve inlet, P_e of Eqs. (2)-(3); at least 1 kPa (a liquid supply)",
         "Feng, Yang, Wang, Section 3.2: 0.4 MPa, read as gauge (engine oil pressure is quoted gauge) plus 101325 Pa"),
     input("oil.T", vr::OIL_T, "K", Some("degC"), 373.15, Range::Closed(223.15, 473.15),
         "Oil temperature",

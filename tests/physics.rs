@@ -27,9 +27,10 @@ fn small_amplitude_response_is_the_maxwell_element() {
         oil_e_pressure_coefficient: 0.0,
         ..Params::default()
     };
-    // Supply at 0 Pa absolute: the ball can never lift.
+    // Supply at the lowest admissible 1 kPa absolute: the ball can never lift (it would need
+    // the chamber below 1 kPa - F0/A_B < 0).
     let op = Operating {
-        supply_p: 0.0,
+        supply_p: 1.0e3,
         temperature: 373.15,
     };
     let (amp, f) = (1e-7, 100.0);
@@ -425,4 +426,38 @@ fn slow_strokes_reach_a_periodic_cycle_quickly() {
         assert!(r.cycles <= 6, "{} Hz: {} cycles", f, r.cycles);
         assert!(r.stats.steps < 5000, "{} Hz: {} steps", f, r.stats.steps);
     }
+}
+
+/// A run that cannot finish within its step budget stops with a message that says so, and
+/// every cycle it finishes is reported as it goes.
+#[test]
+fn the_rig_stops_at_its_step_budget_and_reports_each_cycle() {
+    let settings = RigSettings {
+        max_steps: 300,
+        ..RigSettings::default()
+    };
+    let mut seen = Vec::new();
+    let err = rig::run_observed(&Params::default(), baseline(), &settings, &mut |n, m| {
+        seen.push((n, m.peak_force))
+    })
+    .unwrap_err();
+    assert!(matches!(err, rig::RigError::Budget(_)), "{:?}", err);
+    let text = err.to_string();
+    assert!(
+        text.contains("300 integrator steps") && text.contains("budget"),
+        "{}",
+        text
+    );
+    // The baseline takes about 150 steps a cycle: one or two cycles were reported first.
+    assert!(!seen.is_empty() && seen.iter().enumerate().all(|(i, &(n, _))| n == i + 1));
+    // With the default budget the same run is periodic and reports every cycle.
+    let mut count = 0;
+    let r = rig::run_observed(
+        &Params::default(),
+        baseline(),
+        &RigSettings::default(),
+        &mut |_, _| count += 1,
+    )
+    .unwrap();
+    assert!(r.periodic && count == r.cycles);
 }

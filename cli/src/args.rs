@@ -95,6 +95,10 @@ pub struct ExperimentArgs {
     /// Integrator steps per cycle at least (limits the step size).
     #[arg(allow_negative_numbers = true, long, value_name = "N")]
     pub min_steps_per_cycle: Option<f64>,
+    /// Integrator steps the run may take before it stops with a message (default 2 000 000,
+    /// a few seconds).
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
+    pub max_steps: Option<u64>,
 }
 
 /// Arguments of `tensioner rig`.

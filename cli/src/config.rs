@@ -84,6 +84,9 @@ pub fn settings(a: &ExperimentArgs) -> Result<RigSettings> {
     if let Some(x) = a.min_steps_per_cycle {
         s.min_steps_per_cycle = x;
     }
+    if let Some(n) = a.max_steps {
+        s.max_steps = n;
+    }
     let s = numerics(
         &NumericsArgs {
             tolerance: a.tolerance,
@@ -144,6 +147,37 @@ pub fn check_destination(path: &Path) -> Result<()> {
         bail!("{}: is a directory", path.display());
     }
     Ok(())
+}
+
+/// [`check_destination`] for every output file of one command, and no file named twice (one
+/// output would silently overwrite the other): checked before anything runs.
+pub fn check_destinations(paths: &[&Path]) -> Result<()> {
+    for (i, path) in paths.iter().enumerate() {
+        check_destination(path)?;
+        let same = |other: &&Path| {
+            other == path
+                || matches!(
+                    (absolute(other), absolute(path)),
+                    (Some(a), Some(b)) if a == b
+                )
+        };
+        if paths[..i].iter().any(same) {
+            bail!(
+                "{}: given for two outputs; each output needs its own file",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `path` with its directory resolved (the file itself may not exist yet).
+fn absolute(path: &Path) -> Option<std::path::PathBuf> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(dir.canonicalize().ok()?.join(path.file_name()?))
 }
 
 /// A thread pool with `jobs` threads (default: one per core).

@@ -328,6 +328,7 @@ mod tests {
                 max_cycles: None,
                 samples_per_cycle: None,
                 min_steps_per_cycle: None,
+                max_steps: None,
             },
             json: false,
         };

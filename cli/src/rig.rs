@@ -6,9 +6,11 @@ use crate::config::{self, Model};
 use crate::format::{self, sig, Align, MetricsJson, OperatingJson, Pairs, ParamsJson, Table};
 use crate::output::Output;
 use crate::plot::{self, Figure, Legend, Mark, Panel, Series};
+use crate::progress;
 use anyhow::{anyhow, Result};
 use hydraulic_tensioner::rig::{self, LoopSample, RigResult, RigSettings};
 use serde::Serialize;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// One finished experiment with where its inputs came from.
@@ -22,16 +24,31 @@ pub struct RigRun {
 pub fn run(a: RigArgs) -> Result<Output> {
     let model = config::model(&a.model)?;
     let settings = config::settings(&a.experiment)?;
-    for path in [&a.csv, &a.plot, &a.plot_time].into_iter().flatten() {
-        config::check_destination(path)?;
-    }
+    let destinations: Vec<&Path> = [&a.csv, &a.plot, &a.plot_time]
+        .into_iter()
+        .flatten()
+        .map(|p| p.as_path())
+        .collect();
+    config::check_destinations(&destinations)?;
     let plot_formats = (
         a.plot.as_deref().map(plot::format_of).transpose()?,
         a.plot_time.as_deref().map(plot::format_of).transpose()?,
     );
     let start = Instant::now();
-    let result = rig::run(&model.set.params, model.operating, &settings)
-        .map_err(|e| anyhow!("rig: {}", e))?;
+    let bar = progress::cycles(a.json);
+    let mut show = |cycles: usize, m: &rig::CycleMetrics| {
+        if start.elapsed() > Duration::from_secs(1) {
+            bar.set_message(format!(
+                "cycle {} of at most {}, peak force {:.1} N",
+                cycles, settings.max_cycles, m.peak_force
+            ));
+            bar.tick();
+        }
+    };
+    let result = rig::run_observed(&model.set.params, model.operating, &settings, &mut show)
+        .map_err(|e| anyhow!("rig: {}", e));
+    bar.finish_and_clear();
+    let result = result?;
     let run = RigRun {
         model,
         result,
@@ -110,14 +127,20 @@ pub fn table(run: &RigRun) -> String {
             "NOT periodic (max cycles reached)"
         },
     );
+    let warnings: String = r
+        .warnings
+        .iter()
+        .map(|w| format!("warning: {}\n", w))
+        .collect();
     format!(
-        "tensioner rig: {}\nexcitation       {}\noperating point  {}\n\n{}\nsolver: {}; {:.1} ms\n",
+        "tensioner rig: {}\nexcitation       {}\noperating point  {}\n\n{}\nsolver: {}; {:.1} ms\n{}",
         run.model.label(),
         format::describe_excitation(&r.settings),
         format::describe_operating(&r.operating, p_amb),
         t.render(),
         format::describe_stats(r),
-        run.elapsed.as_secs_f64() * 1e3
+        run.elapsed.as_secs_f64() * 1e3,
+        warnings
     )
 }
 
@@ -131,6 +154,8 @@ pub struct RigJson<'a> {
     pub params_file: Option<String>,
     pub parameters: ParamsJson<'a>,
     pub units: Pairs<&'static str, &'static str>,
+    /// Where the periodic cycle leaves the model's range of validity.
+    pub warnings: &'a [String],
 }
 
 /// The JSON shape of one experiment.
@@ -143,6 +168,7 @@ pub fn json_value(run: &RigRun) -> RigJson<'_> {
         params_file: run.model.path.as_ref().map(|p| p.display().to_string()),
         parameters: ParamsJson(&run.model.set.params),
         units: format::metrics_units(),
+        warnings: &r.warnings,
     }
 }
 

@@ -16,6 +16,7 @@ use hydraulic_tensioner::variables::{Variable, PARAMETERS};
 use hydraulic_tensioner::Params;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// What a sweep varies.
@@ -196,12 +197,12 @@ pub fn run(a: SweepArgs) -> Result<Output> {
                 .with_context(|| format!("--param {} = {}", target.name(), v))
         })
         .collect::<Result<Vec<_>>>()?;
-    for path in [&a.csv, &a.loops_csv, &a.plot, &a.plot_peak]
+    let destinations: Vec<&Path> = [&a.csv, &a.loops_csv, &a.plot, &a.plot_peak]
         .into_iter()
         .flatten()
-    {
-        config::check_destination(path)?;
-    }
+        .map(|p| p.as_path())
+        .collect();
+    config::check_destinations(&destinations)?;
     let loops_format = a.plot.as_deref().map(plot::format_of).transpose()?;
     let peak_format = a.plot_peak.as_deref().map(plot::format_of).transpose()?;
 

@@ -520,3 +520,28 @@ fn negative_values_get_the_real_refusal_with_the_admissible_range() {
         }
     }
 }
+
+#[test]
+fn one_file_for_two_outputs_is_refused_before_anything_runs() {
+    let dir = Scratch::new("same");
+    let same = dir.arg("out.svg");
+    let spelled_again = format!("{}/./out.svg", dir.0.display());
+    let o = run(&["rig", "--plot", &same, "--plot-time", &spelled_again]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("given for two outputs"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+#[test]
+fn a_run_over_its_step_budget_stops_with_the_budget_named_and_writes_nothing() {
+    let dir = Scratch::new("budget");
+    let csv = dir.arg("loop.csv");
+    let o = run(&["rig", "--max-steps", "50", "--csv", &csv]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("50 integrator steps"), "{}", stderr(&o));
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}

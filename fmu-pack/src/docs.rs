@@ -27,8 +27,9 @@ pub struct Image {
     pub data: Vec<u8>,
 }
 
-/// The page.
-pub fn index_html(sets: &[ParamSet], images: &[Image]) -> String {
+/// The page: `advice` is the Markdown of docs/coupling-advice.md (how to couple the FMU to a
+/// host), `platforms` the binaries' platforms in this archive.
+pub fn index_html(sets: &[ParamSet], images: &[Image], advice: &str, platforms: &[&str]) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
@@ -66,6 +67,18 @@ of 1e-6 s to 1e-4 s are intended, with rollback through <code>fmi2GetFMUstate</c
         guid = variables::GUID,
         version = env!("CARGO_PKG_VERSION"),
     );
+
+    let _ = writeln!(
+        h,
+        "<h2>Platforms in this archive</h2>\n<p>{}</p>",
+        platforms
+            .iter()
+            .map(|p| format!("<code>binaries/{}</code>", esc(p)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    h.push_str("<h2>Coupling it to a multibody host</h2>\n");
+    h.push_str(&markdown_html(advice));
 
     for (title, rows) in [
         ("Inputs", variables::INPUTS),
@@ -109,6 +122,36 @@ of 1e-6 s to 1e-4 s are intended, with rollback through <code>fmi2GetFMUstate</c
     );
     h.push_str("</body>\n</html>\n");
     h
+}
+
+/// Markdown as HTML (pulldown-cmark, CommonMark), its headings two levels down so that they
+/// sit under the page's own; links to other repository documents are kept as text.
+fn markdown_html(md: &str) -> String {
+    use pulldown_cmark::{Event, HeadingLevel, Parser, Tag, TagEnd};
+    let lower = |l: HeadingLevel| match l {
+        HeadingLevel::H1 => HeadingLevel::H3,
+        HeadingLevel::H2 => HeadingLevel::H4,
+        _ => HeadingLevel::H5,
+    };
+    let events = Parser::new(md).filter_map(|e| match e {
+        Event::Start(Tag::Heading {
+            level,
+            id,
+            classes,
+            attrs,
+        }) => Some(Event::Start(Tag::Heading {
+            level: lower(level),
+            id,
+            classes,
+            attrs,
+        })),
+        Event::End(TagEnd::Heading(level)) => Some(Event::End(TagEnd::Heading(lower(level)))),
+        Event::Start(Tag::Link { .. }) | Event::End(TagEnd::Link) => None,
+        e => Some(e),
+    });
+    let mut out = String::new();
+    pulldown_cmark::html::push_html(&mut out, events);
+    out
 }
 
 fn variable_table(h: &mut String, rows: &[Variable]) {
@@ -314,7 +357,12 @@ mod tests {
                 "oil.T": 353.15,
             }),
         };
-        let html = index_html(&[set], &[]);
+        let html = index_html(
+            &[set],
+            &[],
+            "Use **1e-5 s** steps.\n",
+            &["linux64", "win64"],
+        );
         for v in variables::all() {
             assert!(
                 html.contains(&format!("<code>{}</code>", v.name)),
@@ -327,5 +375,27 @@ mod tests {
         assert!(html.contains("3.5e-5 = 0.035 mm"));
         assert!(html.contains("373.15 = 100 degC"));
         assert!(!html.contains("<h2>Results</h2>"));
+        assert!(html.contains("<code>binaries/linux64</code>, <code>binaries/win64</code>"));
+        assert!(html.contains("Use <strong>1e-5 s</strong> steps."));
+    }
+
+    /// The repository's coupling advice goes into the page whole: the connection, the step,
+    /// the phase lag of held inputs, the step Jacobian.
+    #[test]
+    fn page_carries_the_coupling_advice() {
+        let md = include_str!("../../docs/coupling-advice.md");
+        let html = index_html(&[], &[], md, &["linux64"]);
+        for phrase in [
+            "<h2>Coupling it to a multibody host</h2>",
+            "<code>plunger.s</code>",
+            "half a step",
+            "<code>stepJacobian.enabled",
+        ] {
+            assert!(html.contains(phrase), "{}", phrase);
+        }
+        assert!(
+            !html.contains("<a href"),
+            "links to repository files are kept as text"
+        );
     }
 }

@@ -145,9 +145,12 @@ fn run(args: Args) -> Result<()> {
         );
     }
     let images = read_images(&root.join("docs/img"))?;
+    let advice_path = root.join("docs/coupling-advice.md");
+    let advice = std::fs::read_to_string(&advice_path)
+        .with_context(|| format!("reading {}", advice_path.display()))?;
     entries.insert(
         "documentation/index.html".into(),
-        docs::index_html(&sets, &images).into_bytes(),
+        docs::index_html(&sets, &images, &advice, &platforms(&entries)).into_bytes(),
     );
 
     let out = args.output.unwrap_or_else(|| {

@@ -1908,7 +1908,7 @@ impl Runner {
                     ("leakage.h", &[5e-6, 1e-4, 35e-6]),
                     ("oil.airContent", &[0.1, 0.0, 0.05]),
                     ("oil.T", &[243.15, 423.15, 373.15]),
-                    ("supply.p", &[0.0, 1.0e6, 101_325.0]),
+                    ("supply.p", &[1.0e3, 1.0e6, 101_325.0]),
                     ("checkValve.restitution", &[0.95, 0.5, 0.0]),
                     ("oil.polytropicExponent", &[1.4, 1.67, 1.0]),
                     ("plunger.s", &[-0.05, 4e-3, 1e-3]),

@@ -120,7 +120,8 @@ fn grid() -> Vec<Case> {
     let mut cases = Vec::new();
     for &amplitude in &[0.05e-3, 0.2e-3, 1e-3] {
         for &frequency in &[10.0, 100.0, 1000.0] {
-            for &supply_p in &[0.0, 0.5e6, 1.0e6] {
+            // 1 kPa: the lowest admissible (a drained supply line).
+            for &supply_p in &[1.0e3, 0.5e6, 1.0e6] {
                 for &air in &[0.0, 0.001, 0.1] {
                     for &celsius in &[-30.0, 100.0, 150.0] {
                         for &gap in &[5e-6, 35e-6, 100e-6] {
@@ -274,12 +275,12 @@ fn large_fast_stroke_beyond_the_oil_model_warns_once_and_goes_on() {
 
 #[test]
 fn engine_start_with_dry_supply_and_air_rich_oil() {
-    // Empty chamber (supply at 0 Pa absolute), 10 % air, cold oil; the pump comes up to
+    // Empty chamber (supply at the lowest admissible 1 kPa absolute), 10 % air, cold oil; the pump comes up to
     // 0.5 MPa after 50 ms, the oil warms up in steps.
     let case = Case {
         amplitude: 0.5e-3,
         frequency: 100.0,
-        supply_p: 0.0,
+        supply_p: 1.0e3,
         temperature: 243.15,
         ..Case::default()
     }

@@ -29,8 +29,8 @@
 use super::logging::Logger;
 use super::state::{self, State};
 use super::types::{fmi2Boolean, fmi2False, fmi2Status, fmi2True};
-use super::validity::Validity;
 use crate::model::tensioner::{N, Z};
+use crate::model::validity::Validity;
 use crate::model::{chamber, plunger, BallMode, Excitation, Operating, Outputs};
 use crate::model_description::DEFAULT_TOLERANCE;
 use crate::simulation::Simulation;
@@ -236,18 +236,6 @@ impl Default for Core {
     }
 }
 
-/// `Err` if the chamber volume `V0 - pi r^2 s` at stroke `s` is not positive.
-pub fn check_volume(params: &Params, s: f64) -> Result<(), String> {
-    let volume = chamber::volume(params.chamber_v0, plunger::area(params.plunger_r), s);
-    if volume > 0.0 {
-        return Ok(());
-    }
-    Err(format!(
-        "plunger.s: {} m would leave a chamber volume of {:e} m3 (chamber.V0 = {:e} m3, plunger.r = {} m); it must stay positive",
-        s, volume, params.chamber_v0, params.plunger_r
-    ))
-}
-
 /// What a refused motion usually means when a host is coupled to the FMU, and what to try:
 /// a stroke or velocity far out of range comes from a coupled host gone unstable, most often
 /// an explicit coupling whose step does not resolve the body's oscillation on the oil column.
@@ -289,7 +277,7 @@ fn check_motion(params: &Params, inputs: &Inputs, a0: f64, h: f64) -> Result<(),
             inputs.v, a0
         )
     };
-    check_volume(params, s_max).map_err(|e| format!("{} {}", held(), e))?;
+    chamber::check_stroke(params, s_max).map_err(|e| format!("{} {}", held(), e))?;
     for (r, value) in [
         (vr::PLUNGER_S, s_min),
         (vr::PLUNGER_S, s_max),
@@ -320,7 +308,7 @@ fn apply_inputs(sim: &mut Simulation, inputs: &Inputs, a0: f64) -> Result<Excita
 
 /// The start state from the current parameters and inputs.
 fn start_simulation(core: &Core) -> Result<Simulation, String> {
-    check_volume(&core.params, core.inputs.s)?;
+    chamber::check_stroke(&core.params, core.inputs.s)?;
     let t0 = core.experiment.start_time;
     let excitation = Excitation::Polynomial {
         t0,
@@ -620,7 +608,7 @@ impl Instance {
             }
         }
         if stroke_set {
-            check_volume(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)
+            chamber::check_stroke(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)
                 .map_err(|e| format!("{}{}", e, self.motion_hint(vr::PLUNGER_S)))?;
         }
         self.commit(new_params, inputs);
@@ -801,11 +789,12 @@ impl Instance {
                 )
             });
         }
-        warnings.extend(self.validity.check(
-            &self.core.params,
-            self.core.inputs.temperature,
-            &outputs,
-        ));
+        warnings.extend(
+            self.validity
+                .check(&self.core.params, self.core.inputs.temperature, &outputs)
+                .into_iter()
+                .map(|w| format!("{} (reported once)", w)),
+        );
         for w in &warnings {
             self.logger.status(
                 fmi2Status::fmi2Warning,

@@ -10,7 +10,6 @@
 //! - [`fmu_state`]: saved FMU states and their versioned serialization;
 //! - [`logging`]: the logger callback, categories and `fmi2SetDebugLogging`;
 //! - [`types`]: the FMI 2.0 C types, by hand;
-//! - [`validity`]: the model's validity range, warned about once per instance.
 //!
 //! No global mutable state: everything lives in the instance, so instances are independent.
 //!
@@ -26,7 +25,6 @@ pub mod instance;
 pub mod logging;
 pub mod state;
 pub mod types;
-pub mod validity;
 
 // The recording logger of the tests relies on variadic and fixed-arity calls passing their
 // arguments alike (tests.rs): true on these targets.

@@ -19,6 +19,24 @@ pub fn volume(v0: f64, area: f64, s: f64) -> f64 {
     v0 - area * s
 }
 
+/// `Err` if the plunger at stroke `s` would leave no chamber: `chamber.V0 - pi r^2 s` must stay
+/// positive (the oil in the plunger's bore moves with it and does not count). The one check
+/// of the stroke against the chamber, for the FMU's inputs and the rig's amplitude alike.
+pub fn check_stroke(params: &crate::variables::Params, s: f64) -> Result<(), String> {
+    let left = volume(params.chamber_v0, super::plunger::area(params.plunger_r), s);
+    if left > 0.0 {
+        return Ok(());
+    }
+    Err(format!(
+        "plunger.s: {} m would leave a chamber volume of {:e} m3 (chamber.V0 = {:e} m3, plunger.r = {} m); it must stay positive, below {:e} m",
+        s,
+        left,
+        params.chamber_v0,
+        params.plunger_r,
+        params.chamber_v0 / super::plunger::area(params.plunger_r)
+    ))
+}
+
 /// Net volume flow (m3/s) that compresses the mixture: inflows minus outflows plus the volume
 /// swept by the plunger, `Q_in - Q_out + A v`.
 pub fn compression_flow(q_in: f64, q_out: f64, area: f64, v: f64) -> f64 {

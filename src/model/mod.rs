@@ -13,6 +13,7 @@ pub mod oil;
 pub mod plunger;
 pub mod relief;
 pub mod tensioner;
+pub mod validity;
 
 pub use check_valve::BallMode;
 pub use excitation::{Excitation, Kinematics};

@@ -15,7 +15,10 @@
 #   7. the FMPy harness (tests/fmpy/run.sh): validate_fmu, simulate_fmu vs the rig
 #   8. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
 #      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min)
-#   9. the README's first command (scripts/quickstart.sh) in a copy of the repository in a
+#   9. the chain-drive example's CI case (examples/chain-drive/run.sh --short): the FMU in a
+#      running timing drive on Exudyn (its own venv), physics tests of the fast drive, a few
+#      ms of the detailed drive, the coupling tests; ~2-4 min
+#  10. the README's first command (scripts/quickstart.sh) in a copy of the repository in a
 #      fresh temporary folder with nothing beside it: the product needs no ../shared
 #
 # usage: scripts/test-all.sh [--no-win64]
@@ -141,6 +144,17 @@ HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" tests/f
 
 step "FMPy under memcheck, quick, scoped to HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick)"
 HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" scripts/valgrind-fmpy.sh --quick
+
+step "chain-drive example, CI case (examples/chain-drive/run.sh --short)"
+drive_out=$(HYDRAULIC_TENSIONER_FMU=$fmu examples/chain-drive/run.sh --short | tail -n 1)
+python3 - "$drive_out/summary.json" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+need = ["peak_slack_tension_N", "peak_tensioner_force_N", "real_time_factor", "fmu_time_share"]
+missing = [k for k in need if not isinstance(s.get(k), (int, float))]
+assert not missing, f"summary.json lacks {missing}"
+print("chain drive:", ", ".join(f"{k} = {s[k]:.4g}" for k in need))
+EOF
 
 step "README's first command in a copy of the repository with nothing beside it (scripts/quickstart.sh)"
 # The tracked files (and new, not ignored ones) of this work tree, copied into an empty

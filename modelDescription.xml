@@ -2,7 +2,7 @@
 <fmiModelDescription
     fmiVersion="2.0"
     modelName="HydraulicTensioner"
-    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}"
+    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0004}"
     description="Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out"
     version="0.1.0"
     generationTool="hydraulic-tensioner 0.1.0 (src/model_description.rs)"
@@ -166,6 +166,15 @@
     <ScalarVariable name="chamber.dp_dv" valueReference="123" description="Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa.s/m" displayUnit="MPa.s/mm"/>
     </ScalarVariable>
+    <ScalarVariable name="plunger.FMean" valueReference="124" description="Mean of plunger.F over the last communication step from t to t+h, (1/h) int F dt, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity&apos;s derivative if set): h plunger.FMean is the impulse the tensioner gave the guide over the step, and with the stroke on that path the work it took is h plunger.FMean plunger.v. Always computed. Before the first step plunger.F at the current time (a step of zero length)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.dFMean_ds" valueReference="125" description="d plunger.FMean / d plunger.s(t) of the last communication step, the inputs held as for plunger.FMean: spring.k plus the mean pressure&apos;s response, from the integrator&apos;s sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N/m" displayUnit="N/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.dFMean_dv" valueReference="126" description="d plunger.FMean / d plunger.v(t) of the last communication step, the inputs held as for plunger.FMean: spring.k h/2 plus the mean pressure&apos;s response. Before the first step, and while stepJacobian.enabled is false, 0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.s/m" displayUnit="N.s/mm"/>
+    </ScalarVariable>
     <ScalarVariable name="plunger.r" valueReference="1001" description="Outer radius of the plunger: hydraulic area pi r^2 (Eq. (1)) and leakage circumference 2 pi r (Eq. (6))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.005" min="0" max="0.1"/>
     </ScalarVariable>
@@ -280,7 +289,7 @@
     <ScalarVariable name="relief.conductance" valueReference="1062" description="Flow gain of the open relief valve above its cracking pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3/(s.Pa)" start="1e-11" min="0" max="1e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="stepJacobian.enabled" valueReference="1070" description="Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU&apos;s switch for hosts that couple implicitly (it about doubles a communication step&apos;s cost)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="stepJacobian.enabled" valueReference="1070" description="Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv, plunger.dFMean_ds, plunger.dFMean_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU&apos;s switch for hosts that couple implicitly (it about doubles a communication step&apos;s cost)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
@@ -302,6 +311,9 @@
       <Unknown index="18" dependencies=""/> <!-- plunger.dF_dv -->
       <Unknown index="19" dependencies=""/> <!-- chamber.dp_ds -->
       <Unknown index="20" dependencies=""/> <!-- chamber.dp_dv -->
+      <Unknown index="21"/> <!-- plunger.FMean -->
+      <Unknown index="22" dependencies=""/> <!-- plunger.dFMean_ds -->
+      <Unknown index="23" dependencies=""/> <!-- plunger.dFMean_dv -->
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/> <!-- plunger.F -->
@@ -320,6 +332,9 @@
       <Unknown index="18"/> <!-- plunger.dF_dv -->
       <Unknown index="19"/> <!-- chamber.dp_ds -->
       <Unknown index="20"/> <!-- chamber.dp_dv -->
+      <Unknown index="21"/> <!-- plunger.FMean -->
+      <Unknown index="22"/> <!-- plunger.dFMean_ds -->
+      <Unknown index="23"/> <!-- plunger.dFMean_dv -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -223,16 +223,36 @@ impl<T: Tableau> Simulation<T> {
         self.solver.step(&mut self.system, t_stop)
     }
 
-    /// [`Simulation::step`], carrying `sens`, the sensitivity of the state to the stroke and
-    /// velocity held by a [`Excitation::Polynomial`] (columns `s_k`, `v_k`), through the step:
-    /// the same steps as [`Simulation::step`], bit for bit. The rig never calls it.
+    /// [`Simulation::step`], adding to `q` the integral of the chamber pressure over the step
+    /// (Pa s; for [`Simulation::mean_force`]): the same steps as [`Simulation::step`], bit for
+    /// bit. The rig never calls it.
+    pub fn step_with_quadrature(
+        &mut self,
+        t_stop: f64,
+        q: &mut f64,
+    ) -> Result<StepOutcome, SolverError> {
+        self.solver
+            .step_with_quadrature(&mut self.system, t_stop, q)
+    }
+
+    /// [`Simulation::step_with_quadrature`], carrying `sens`, the sensitivity of the state (and
+    /// of `q`, `sens.dq`) to the stroke and velocity held by a [`Excitation::Polynomial`]
+    /// (columns `s_k`, `v_k`), through the step: the same steps as [`Simulation::step`], bit
+    /// for bit. The rig never calls it.
     pub fn step_with_sensitivity(
         &mut self,
         t_stop: f64,
+        q: &mut f64,
         sens: &mut Sensitivity<N, 2>,
     ) -> Result<StepOutcome, SolverError> {
         self.solver
-            .step_with_sensitivity(&mut self.system, t_stop, sens)
+            .step_with_sensitivity(&mut self.system, t_stop, q, sens)
+    }
+
+    /// The mean force on the guide over `[t0, t0 + tau]` (N) with the current excitation, from
+    /// the integral `q` of the chamber pressure over it (Pa s): [`Tensioner::mean_force`].
+    pub fn mean_force(&self, t0: f64, tau: f64, q: f64) -> f64 {
+        self.system.mean_force(t0, tau, q)
     }
 
     /// The state (log pressure, ball lift and velocity, free air) at the current time.

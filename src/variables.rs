@@ -291,7 +291,7 @@ parameters! {
         "Flow gain of the open relief valve above its cracking pressure",
         "Assumed example value (10 mm3/s per 0.001 MPa); used only with relief.enabled";
     step_jacobian_enabled: 1070, "stepJacobian.enabled", Boolean, "", None, 0.0, Range::Flag,
-        "Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU's switch for hosts that couple implicitly (it about doubles a communication step's cost)",
+        "Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv, plunger.dFMean_ds, plunger.dFMean_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU's switch for hosts that couple implicitly (it about doubles a communication step's cost)",
         "Off: a host that couples explicitly pays nothing for them (docs/solver.md)";
 }
 
@@ -337,6 +337,12 @@ pub mod vr {
     pub const CHAMBER_DP_DS: u32 = 122;
     /// `chamber.dp_dv`.
     pub const CHAMBER_DP_DV: u32 = 123;
+    /// `plunger.FMean`.
+    pub const PLUNGER_FMEAN: u32 = 124;
+    /// `plunger.dFMean_ds`.
+    pub const PLUNGER_DFMEAN_DS: u32 = 125;
+    /// `plunger.dFMean_dv`.
+    pub const PLUNGER_DFMEAN_DV: u32 = 126;
 }
 
 // One argument per column of the table row: a struct literal would only repeat the names.
@@ -438,15 +444,25 @@ pub const OUTPUTS: &[Variable] = &[
         "Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0"),
     output("chamber.dp_dv", vr::CHAMBER_DP_DV, "Pa.s/m", Some("MPa.s/mm"),
         "Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0"),
+    output("plunger.FMean", vr::PLUNGER_FMEAN, "N", None,
+        "Mean of plunger.F over the last communication step from t to t+h, (1/h) int F dt, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity's derivative if set): h plunger.FMean is the impulse the tensioner gave the guide over the step, and with the stroke on that path the work it took is h plunger.FMean plunger.v. Always computed. Before the first step plunger.F at the current time (a step of zero length)"),
+    output("plunger.dFMean_ds", vr::PLUNGER_DFMEAN_DS, "N/m", Some("N/mm"),
+        "d plunger.FMean / d plunger.s(t) of the last communication step, the inputs held as for plunger.FMean: spring.k plus the mean pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false"),
+    output("plunger.dFMean_dv", vr::PLUNGER_DFMEAN_DV, "N.s/m", Some("N.s/mm"),
+        "d plunger.FMean / d plunger.v(t) of the last communication step, the inputs held as for plunger.FMean: spring.k h/2 plus the mean pressure's response. Before the first step, and while stepJacobian.enabled is false, 0"),
 ];
 
 /// The outputs that describe the last communication step rather than the current time: the
-/// step Jacobian. Setting an input does not change them.
-pub const STEP_JACOBIAN: [u32; 4] = [
+/// step Jacobian, with the derivatives of the step's mean force. Setting an input does not
+/// change them. (`plunger.FMean` describes the last step too, but before the first step it is
+/// `plunger.F`, which depends on `plunger.s` directly: it is not in this list.)
+pub const STEP_JACOBIAN: [u32; 6] = [
     vr::PLUNGER_DF_DS,
     vr::PLUNGER_DF_DV,
     vr::CHAMBER_DP_DS,
     vr::CHAMBER_DP_DV,
+    vr::PLUNGER_DFMEAN_DS,
+    vr::PLUNGER_DFMEAN_DV,
 ];
 
 /// Every variable, in the order of `modelDescription.xml`: inputs, outputs, parameters.
@@ -568,4 +584,4 @@ pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 
 /// FMI instantiation token (GUID). Change it whenever a value reference, a causality or a
 /// unit in this table changes, so that importers holding an old description are refused.
-pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0003}";
+pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0004}";

@@ -32,7 +32,8 @@ pub const MAGIC: [u8; 8] = *b"HTFMUST\0";
 /// 2: the integrator remembers the first step after an input jump (`Rodas4::mark_discontinuity`).
 /// 3: the continuous extension has a third coefficient (zero for RODAS4; RODAS5 uses it).
 /// 4: the last communication step's Jacobian (the outputs `plunger.dF_ds` ...).
-pub const FORMAT_VERSION: u32 = 4;
+/// 5: the last step's mean force `plunger.FMean` and its derivatives (in the Jacobian).
+pub const FORMAT_VERSION: u32 = 5;
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 20;
 
@@ -79,6 +80,7 @@ struct Payload {
     steps: u64,
     simulation: Option<SimulationState>,
     jacobian: Option<StepJacobian>,
+    f_mean: Option<f64>,
 }
 
 /// The serialized bytes of `state`.
@@ -95,6 +97,7 @@ pub fn serialize(state: &FmuState) -> Result<Vec<u8>, String> {
         steps: core.steps,
         simulation: core.simulation.as_ref().map(Simulation::state),
         jacobian: core.jacobian,
+        f_mean: core.f_mean,
     };
     let json = serde_json::to_vec(&payload)
         .map_err(|e| format!("cannot serialize the FMU state: {}", e))?;
@@ -186,10 +189,11 @@ fn core_from(p: Payload) -> Result<Core, String> {
         && e.tolerance > 0.0
         && e.tolerance < 1.0
         && p.acceleration.map_or(true, f64::is_finite)
-        && p.jacobian.map_or(true, |j| j.is_finite());
+        && p.jacobian.map_or(true, |j| j.is_finite())
+        && p.f_mean.map_or(true, f64::is_finite);
     if !finite {
         return Err(invalid(
-            "time, experiment, input derivative or step Jacobian out of range".into(),
+            "time, experiment, input derivative, step Jacobian or mean force out of range".into(),
         ));
     }
     let simulation = match (running, p.simulation) {
@@ -229,5 +233,6 @@ fn core_from(p: Payload) -> Result<Core, String> {
         simulation,
         outputs: None::<Outputs>,
         jacobian: p.jacobian,
+        f_mean: p.f_mean,
     })
 }

@@ -112,8 +112,9 @@ impl Inputs {
 
 /// The Jacobian of the last communication step from `t` to `t + h` with respect to the
 /// inputs it held, `plunger.s` and `plunger.v` at `t` (docs/solver.md, "The communication
-/// step's Jacobian"): the outputs `plunger.dF_ds`, `plunger.dF_dv`, `chamber.dp_ds`,
-/// `chamber.dp_dv`.
+/// step's Jacobian" and "The mean force over a communication step"): the outputs
+/// `plunger.dF_ds`, `plunger.dF_dv`, `chamber.dp_ds`, `chamber.dp_dv`, `plunger.dFMean_ds`,
+/// `plunger.dFMean_dv`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepJacobian {
     /// `d plunger.F(t+h) / d plunger.s(t)` (N/m).
@@ -124,19 +125,33 @@ pub struct StepJacobian {
     pub dp_ds: f64,
     /// `d chamber.p(t+h) / d plunger.v(t)` (Pa s/m).
     pub dp_dv: f64,
+    /// `d plunger.FMean / d plunger.s(t)` (N/m).
+    pub df_mean_ds: f64,
+    /// `d plunger.FMean / d plunger.v(t)` (N s/m).
+    pub df_mean_dv: f64,
 }
 
 impl StepJacobian {
-    /// A step of length `tau` with the chamber pressure's sensitivities `dp_ds`, `dp_dv`: the
-    /// spring's direct terms (`F = F0 + k s(t+h) + (p - p_a) A`, `s(t+h) = s + v tau + ...`)
-    /// plus the pressure's.
-    pub fn of_step(params: &Params, tau: f64, dp_ds: f64, dp_dv: f64) -> Self {
+    /// A step of length `tau` with the sensitivities of the chamber pressure at its end,
+    /// `dp_ds`, `dp_dv`, and of its mean over the step, `dpm_ds`, `dpm_dv`: the spring's direct
+    /// terms (`F = F0 + k s(t+h) + (p - p_a) A`, `s(t+h) = s + v tau + ...`; the mean stroke
+    /// `s + v tau/2 + ...`) plus the pressure's.
+    pub fn of_step(
+        params: &Params,
+        tau: f64,
+        dp_ds: f64,
+        dp_dv: f64,
+        dpm_ds: f64,
+        dpm_dv: f64,
+    ) -> Self {
         let area = plunger::area(params.plunger_r);
         StepJacobian {
             df_ds: params.spring_k + area * dp_ds,
             df_dv: params.spring_k * tau + area * dp_dv,
             dp_ds,
             dp_dv,
+            df_mean_ds: params.spring_k + area * dpm_ds,
+            df_mean_dv: params.spring_k * 0.5 * tau + area * dpm_dv,
         }
     }
 
@@ -146,11 +161,13 @@ impl StepJacobian {
         df_dv: 0.0,
         dp_ds: 0.0,
         dp_dv: 0.0,
+        df_mean_ds: 0.0,
+        df_mean_dv: 0.0,
     };
 
     /// Before the first step: the limit of a step of zero length.
     pub fn before_first_step(params: &Params) -> Self {
-        Self::of_step(params, 0.0, 0.0, 0.0)
+        Self::of_step(params, 0.0, 0.0, 0.0, 0.0, 0.0)
     }
 
     /// The output with value reference `r`, if it is one of these.
@@ -160,15 +177,24 @@ impl StepJacobian {
             vr::PLUNGER_DF_DV => self.df_dv,
             vr::CHAMBER_DP_DS => self.dp_ds,
             vr::CHAMBER_DP_DV => self.dp_dv,
+            vr::PLUNGER_DFMEAN_DS => self.df_mean_ds,
+            vr::PLUNGER_DFMEAN_DV => self.df_mean_dv,
             _ => return None,
         })
     }
 
     /// Whether every value is finite.
     pub fn is_finite(&self) -> bool {
-        [self.df_ds, self.df_dv, self.dp_ds, self.dp_dv]
-            .iter()
-            .all(|x| x.is_finite())
+        [
+            self.df_ds,
+            self.df_dv,
+            self.dp_ds,
+            self.dp_dv,
+            self.df_mean_ds,
+            self.df_mean_dv,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
     }
 }
 
@@ -216,6 +242,9 @@ pub struct Core {
     pub outputs: Option<Outputs>,
     /// Jacobian of the last communication step; `None` before the first.
     pub jacobian: Option<StepJacobian>,
+    /// `plunger.FMean`, the mean force over the last communication step; `None` before the
+    /// first (it then reads `plunger.F`).
+    pub f_mean: Option<f64>,
 }
 
 impl Default for Core {
@@ -232,6 +261,7 @@ impl Default for Core {
             simulation: None,
             outputs: None,
             jacobian: None,
+            f_mean: None,
         }
     }
 }
@@ -438,6 +468,7 @@ impl Instance {
         self.core.outputs = Some(sim.outputs());
         self.core.simulation = Some(sim);
         self.core.jacobian = None;
+        self.core.f_mean = None;
         self.core.acceleration = None;
         self.core.state = State::StepComplete;
         self.logger
@@ -500,6 +531,12 @@ impl Instance {
                 };
                 j.by_vr(r)
                     .ok_or_else(|| format!("output {} has no value", r))?
+            } else if r == vr::PLUNGER_FMEAN {
+                match self.core.f_mean {
+                    Some(f) => f,
+                    // Before the first step: a step of zero length.
+                    None => self.outputs()?.force,
+                }
             } else if variables::OUTPUTS.iter().any(|v| v.vr == r) {
                 self.outputs()?
                     .by_vr(r)
@@ -717,8 +754,9 @@ impl Instance {
         let mode_before = sim.ball_mode();
         let events_before = sim.stats().events;
         let mut sens = Sensitivity::zero();
+        let mut q = 0.0;
         let track = Params::flag(self.core.params.step_jacobian_enabled);
-        if let Err(e) = advance(sim, t_end, track.then_some(&mut sens)) {
+        if let Err(e) = advance(sim, t_end, &mut q, track.then_some(&mut sens)) {
             self.core.state = State::StepFailed;
             self.core.outputs = None;
             return Err(format!(
@@ -731,13 +769,18 @@ impl Instance {
         let outputs = sim.outputs();
         let events = sim.stats().events - events_before;
         let mode_after = sim.ball_mode();
-        // dp/du = p dz/du of the log-pressure state.
+        let tau = t_reached - t;
+        // The mean force over the step from the integral q of the pressure over it.
+        let f_mean = sim.mean_force(t, tau, q);
+        // dp/du = p dz/du of the log-pressure state; the mean pressure's, (dq/du)/tau.
         let p = outputs.pressure;
         let jacobian = StepJacobian::of_step(
             &self.core.params,
-            t_reached - t,
+            tau,
             p * sens.s[(Z, 0)],
             p * sens.s[(Z, 1)],
+            sens.dq[(0, 0)] / tau,
+            sens.dq[(0, 1)] / tau,
         );
         let mut warnings = Vec::new();
         let jacobian = if !track {
@@ -748,9 +791,10 @@ impl Instance {
             warnings.push(
                 "the step Jacobian could not follow the step (a grazing check-ball event): its outputs hold only the spring's direct terms for this step".to_string(),
             );
-            StepJacobian::of_step(&self.core.params, t_reached - t, 0.0, 0.0)
+            StepJacobian::of_step(&self.core.params, tau, 0.0, 0.0, 0.0, 0.0)
         };
         self.core.jacobian = Some(jacobian);
+        self.core.f_mean = Some(f_mean);
         self.core.inputs.s = k.s;
         self.core.inputs.v = k.v;
         self.core.acceleration = None;
@@ -799,19 +843,21 @@ impl Instance {
 /// a few at most. Deterministic, unlike a clock.
 pub const MAX_INTEGRATOR_STEPS_PER_DO_STEP: u64 = 500_000;
 
-/// Integrates `sim` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], carrying the
-/// state's sensitivity `sens` to the step's held stroke and velocity if there is one.
+/// Integrates `sim` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], adding the
+/// integral of the chamber pressure to `q` and carrying the state's sensitivity `sens` to the
+/// step's held stroke and velocity if there is one.
 fn advance(
     sim: &mut Simulation,
     t_end: f64,
+    q: &mut f64,
     mut sens: Option<&mut Sensitivity<N, 2>>,
 ) -> Result<(), String> {
     let work = |s: &Simulation| s.stats().steps + s.stats().rejected;
     let start = work(sim);
     while sim.time() < t_end {
         let step = match sens.as_mut() {
-            Some(sens) => sim.step_with_sensitivity(t_end, sens),
-            None => sim.step(t_end),
+            Some(sens) => sim.step_with_sensitivity(t_end, q, sens),
+            None => sim.step_with_quadrature(t_end, q),
         };
         match step {
             Ok(StepOutcome::StopReached) => break,

@@ -48,6 +48,39 @@ impl Excitation {
         }
     }
 
+    /// The mean stroke over `[t0, t0 + tau]`, `(1/tau) int s dt`, exact (`tau > 0`).
+    pub fn mean_stroke(&self, t0: f64, tau: f64) -> f64 {
+        match *self {
+            Excitation::Polynomial {
+                t0: start,
+                s0,
+                v0,
+                a0,
+            } => {
+                // The path's own time from its start: the integral of a quadratic.
+                let a = t0 - start;
+                let b = a + tau;
+                let mean_pow = |n: i32| (b.powi(n + 1) - a.powi(n + 1)) / ((n + 1) as f64 * tau);
+                if a == 0.0 {
+                    s0 + tau * (0.5 * v0 + a0 * tau / 6.0)
+                } else {
+                    s0 + v0 * mean_pow(1) + 0.5 * a0 * mean_pow(2)
+                }
+            }
+            Excitation::Sine { amplitude, omega } => {
+                let mid = t0 + 0.5 * tau;
+                let x = 0.5 * omega * tau;
+                // (1/tau) int a sin(w t) dt = a sin(w mid) sin(x)/x.
+                let sinc = if x.abs() < 1e-4 {
+                    1.0 - x * x / 6.0
+                } else {
+                    x.sin() / x
+                };
+                amplitude * (omega * mid).sin() * sinc
+            }
+        }
+    }
+
     /// Stroke, velocity and acceleration at `t`.
     pub fn at(&self, t: f64) -> Kinematics {
         match *self {

@@ -11,7 +11,7 @@ use super::check_valve::{orifice_law, BallMode, Seat};
 use super::excitation::{Excitation, Kinematics};
 use super::oil::{self, Mixture};
 use super::{chamber, leakage, plunger, relief};
-use crate::solver::{InputDerivatives, InputSensitivity, OdeSystem};
+use crate::solver::{InputDerivatives, InputSensitivity, OdeSystem, Quadrature};
 use crate::variables::Params;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -489,6 +489,40 @@ impl OdeSystem<N> for Tensioner {
 
     fn apply_event(&mut self, i: usize, t: f64, y: &mut State) {
         self.apply_event_with_jacobian(i, t, y);
+    }
+}
+
+/// The quadrature of an FMU's communication step: the chamber pressure, `q = int p dt`, for
+/// the mean force over the step ([`Tensioner::mean_force`]). `p = P_REF exp(z)` depends on the
+/// log-pressure state alone (not on `t` or the inputs), and no event changes it.
+impl Quadrature<N> for Tensioner {
+    #[inline(always)]
+    fn integrand(&self, y: &State) -> (f64, State) {
+        let p = Self::pressure(y);
+        (p, State::new(p, 0.0, 0.0, 0.0))
+    }
+
+    fn integrand_curvature(&self, y: &State, a: &State, b: &State) -> f64 {
+        Self::pressure(y) * a[Z] * b[Z]
+    }
+}
+
+impl Tensioner {
+    /// The mean force on the guide over `[t0, t0 + tau]` (N), from `pressure_integral`, the
+    /// integral of the chamber pressure over it (Pa s): the force is affine in stroke and
+    /// pressure (`plunger::force`), so its mean is the force at the mean stroke (exact over the
+    /// excitation's path) and the mean pressure. `tau` must be positive.
+    pub fn mean_force(&self, t0: f64, tau: f64, pressure_integral: f64) -> f64 {
+        let c = &self.coef;
+        let s_mean = self.excitation.mean_stroke(t0, tau);
+        plunger::force(
+            c.spring_f0,
+            c.spring_k,
+            s_mean,
+            c.area,
+            pressure_integral / tau,
+            c.p_amb,
+        )
     }
 }
 

@@ -83,6 +83,25 @@ pub trait InputSensitivity<const N: usize, const P: usize>: OdeSystem<N> {
     ) -> SMatrix<f64, N, N>;
 }
 
+/// A system with a quadrature component `q' = g(y)`: an integral over the steps that feeds
+/// nothing back (an FMU's mean output over a communication step). The stepper integrates it
+/// with the states' own stage equations ([`Rosenbrock::step_with_quadrature`], docs/solver.md,
+/// "The mean force over a communication step"). `g` must not depend on `t` or on held inputs
+/// explicitly (so `g_t = 0`, `g_u = 0`).
+pub trait Quadrature<const N: usize>: OdeSystem<N> {
+    /// `g(y)` and its gradient `g_y(y)`.
+    fn integrand(&self, y: &SVector<f64, N>) -> (f64, SVector<f64, N>);
+
+    /// `a^T g_yy(y) b`: the integrand's curvature, for the sensitivity of `q` on steps after
+    /// the first of an integration (where the sensitivity at the start is not zero).
+    fn integrand_curvature(
+        &self,
+        y: &SVector<f64, N>,
+        a: &SVector<f64, N>,
+        b: &SVector<f64, N>,
+    ) -> f64;
+}
+
 /// The derivatives [`InputSensitivity::input_derivatives`] returns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InputDerivatives<const N: usize, const P: usize> {

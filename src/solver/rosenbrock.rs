@@ -5,7 +5,9 @@ use super::events::illinois_root;
 use super::lu::SmallLu;
 use super::svector_serde;
 use super::tableau::{Rodas4Tableau, Rodas5Tableau, Tableau, MAX_STAGES};
-use super::{Config, InputSensitivity, OdeSystem, SolverError, Stats, StepOutcome, MAX_EVENTS};
+use super::{
+    Config, InputSensitivity, OdeSystem, Quadrature, SolverError, Stats, StepOutcome, MAX_EVENTS,
+};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
@@ -31,6 +33,8 @@ struct Trial<const N: usize> {
 pub struct Sensitivity<const N: usize, const P: usize> {
     /// `dy/du`.
     pub s: SMatrix<f64, N, P>,
+    /// `dq/du` of the quadrature component carried with it ([`Quadrature`]).
+    pub dq: SMatrix<f64, 1, P>,
     /// False once a step could not carry it (an event re-step whose stages failed, or a
     /// grazing event, where the event time does not depend smoothly on `u`); `s` is then
     /// meaningless.
@@ -42,6 +46,7 @@ impl<const N: usize, const P: usize> Sensitivity<N, P> {
     pub fn zero() -> Self {
         Sensitivity {
             s: SMatrix::zeros(),
+            dq: SMatrix::zeros(),
             valid: true,
         }
     }
@@ -51,8 +56,9 @@ impl<const N: usize, const P: usize> Sensitivity<N, P> {
 trait Tracker<const N: usize, S: OdeSystem<N>> {
     /// The step of `h` from `(t0, y0)` described by `trial` was taken.
     fn step_taken(&mut self, sys: &S, t0: f64, y0: &SVector<f64, N>, h: f64, trial: &Trial<N>);
-    /// A step was taken without its stages (the event's re-step failed).
-    fn step_lost(&mut self);
+    /// A step was taken without its stages (the event's re-step failed): from the start of the
+    /// continuous extension `dense` to `t1`, where the state was interpolated.
+    fn step_lost(&mut self, sys: &S, dense: &Dense<N>, t1: f64);
     /// Applies event `i` at `(t, y)`.
     fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>);
 }
@@ -64,15 +70,110 @@ impl<const N: usize, S: OdeSystem<N>> Tracker<N, S> for NoTracking {
     #[inline(always)]
     fn step_taken(&mut self, _: &S, _: f64, _: &SVector<f64, N>, _: f64, _: &Trial<N>) {}
     #[inline(always)]
-    fn step_lost(&mut self) {}
+    fn step_lost(&mut self, _: &S, _: &Dense<N>, _: f64) {}
     #[inline(always)]
     fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>) {
         sys.apply_event(i, t, y);
     }
 }
 
-/// The sensitivities carried through each step by the method's own tableau.
+/// The integrand `g` and its gradient at the stages' arguments of `trial` (stage 0: the step's
+/// start).
+fn stage_integrands<const N: usize, T: Tableau, S: Quadrature<N>>(
+    sys: &S,
+    trial: &Trial<N>,
+) -> ([f64; MAX_STAGES], [SVector<f64, N>; MAX_STAGES]) {
+    let mut g = [0.0; MAX_STAGES];
+    let mut gy = [SVector::<f64, N>::zeros(); MAX_STAGES];
+    for i in 0..T::STAGES {
+        let (gi, gyi) = sys.integrand(&trial.args[i]);
+        g[i] = gi;
+        gy[i] = gyi;
+    }
+    (g, gy)
+}
+
+/// The increment of the quadrature `q' = g(y)` over the step `trial` of `h`, from the
+/// integrand at the stages `g` and its gradient at the start `gy0`: the method's own stage
+/// equations for the system `(y, q)`, whose Jacobian has the row `g_y` and a zero column for
+/// `q` (and `g_t = 0`). The row of `I/(h gamma) - J` for `q` is `(-g_y, 1/(h gamma))`, so
+/// each stage's increment is explicit,
+/// `Uq_i = h gamma (g(Y_i) + g_y U_i + sum_j (CC_ij / h) Uq_j)`,
+/// and `q` advances as `y` does: the stiffly accurate last argument plus the last increment
+/// (docs/solver.md, "The mean force over a communication step").
+// The stage index `j` picks the increment and its coefficient alike.
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn quadrature_increment<const N: usize, T: Tableau>(
+    g: &[f64; MAX_STAGES],
+    gy0: &SVector<f64, N>,
+    h: f64,
+    trial: &Trial<N>,
+) -> f64 {
+    let c = h * T::GAMMA;
+    let inv_h = 1.0 / h;
+    let mut uq = [0.0; MAX_STAGES];
+    uq[0] = c * (g[0] + gy0.dot(&trial.u[0]));
+    let mut arg = 0.0;
+    for i in 1..T::STAGES {
+        arg = if i <= T::OWN_ROWS {
+            let mut a = 0.0;
+            for j in 0..i {
+                a += T::A[i][j] * uq[j];
+            }
+            a
+        } else {
+            arg + uq[i - 1]
+        };
+        let mut b = g[i] + gy0.dot(&trial.u[i]);
+        for j in 0..i {
+            b += T::CC[i][j] * inv_h * uq[j];
+        }
+        uq[i] = c * b;
+    }
+    arg + uq[T::STAGES - 1]
+}
+
+/// `int g(y(t)) dt` from the start of `d` to `t1` on the continuous extension, by 3-point
+/// Gauss-Legendre: for the rare step whose event re-step failed (no stages to integrate by).
+fn quadrature_on_extension<const N: usize, S: Quadrature<N>>(
+    sys: &S,
+    d: &Dense<N>,
+    t1: f64,
+) -> f64 {
+    let half = 0.5 * (t1 - d.t0);
+    let mid = d.t0 + half;
+    let x = (0.6f64).sqrt() * half;
+    let g = |t: f64| sys.integrand(&d.at(t)).0;
+    half * ((5.0 / 9.0) * (g(mid - x) + g(mid + x)) + (8.0 / 9.0) * g(mid))
+}
+
+/// The quadrature alone, carried through each step (an FMU step without sensitivities).
+struct Integrated<'a, T: Tableau> {
+    q: &'a mut f64,
+    method: PhantomData<T>,
+}
+
+impl<'a, const N: usize, T: Tableau, S: Quadrature<N>> Tracker<N, S> for Integrated<'a, T> {
+    #[inline(always)]
+    fn step_taken(&mut self, sys: &S, _: f64, _: &SVector<f64, N>, h: f64, trial: &Trial<N>) {
+        let (g, gy) = stage_integrands::<N, T, S>(sys, trial);
+        *self.q += quadrature_increment::<N, T>(&g, &gy[0], h, trial);
+    }
+    fn step_lost(&mut self, sys: &S, dense: &Dense<N>, t1: f64) {
+        *self.q += quadrature_on_extension(sys, dense, t1);
+    }
+    /// `q` is continuous at events: nothing to add.
+    #[inline(always)]
+    fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>) {
+        sys.apply_event(i, t, y);
+    }
+}
+
+/// The sensitivities carried through each step by the method's own tableau, with the
+/// quadrature and its sensitivity.
 struct Tracked<'a, const N: usize, const P: usize, T: Tableau> {
+    q: &'a mut f64,
     sens: &'a mut Sensitivity<N, P>,
     method: PhantomData<T>,
 }
@@ -89,8 +190,8 @@ fn solve_columns<const N: usize, const P: usize>(
     x
 }
 
-impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> Tracker<N, S>
-    for Tracked<'a, N, P, T>
+impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P> + Quadrature<N>>
+    Tracker<N, S> for Tracked<'a, N, P, T>
 {
     /// The variational equation `S' = J(t, y) S + df/du(t, y)` through the step by the same
     /// tableau, step size and LU, as the method would integrate `(y, S)` together: its stages
@@ -100,12 +201,30 @@ impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> 
     /// `(dJ/dy S0) U_i` and `(dJ/dt) S0`, vanishes on the first step of a communication step).
     // The stage index `j` picks the increment and its coefficient alike.
     #[allow(clippy::needless_range_loop)]
+    ///
+    /// The quadrature's sensitivity `dq/du` goes the same way, as the component `S_q' = g_y S`
+    /// (`g_u = 0`) of the same augmented system: its row of `I/(h gamma) - J` couples it to the
+    /// state's sensitivity increments `V_i` by `-g_y` and to the state's increments `U_i` by
+    /// `-(g_yy S0)`, so `Vq_i = h gamma (g_y(Y_i) S_i + g_y V_i + U_i^T g_yy S0
+    /// + sum_j (CC_ij / h) Vq_j)`, explicit like `Uq_i`.
     fn step_taken(&mut self, sys: &S, t0: f64, y0: &SVector<f64, N>, h: f64, trial: &Trial<N>) {
+        let (g, gy) = stage_integrands::<N, T, S>(sys, trial);
+        *self.q += quadrature_increment::<N, T>(&g, &gy[0], h, trial);
         if !self.sens.valid {
             return;
         }
         let inv_h = 1.0 / h;
         let s0 = self.sens.s;
+        let c_q = h * T::GAMMA;
+        // U_i^T g_yy(y0) S0, per input.
+        let curvature = |i: usize| {
+            let mut r = SMatrix::<f64, 1, P>::zeros();
+            for c in 0..P {
+                r[(0, c)] = sys.integrand_curvature(y0, &trial.u[i], &s0.column(c).into_owned());
+            }
+            r
+        };
+        let mut vq = [SMatrix::<f64, 1, P>::zeros(); MAX_STAGES];
         let d0 = sys.input_derivatives(t0, y0);
         // The coupling of stage i to the state's increment U_i: d(df/du)/dy U_i, per input.
         let coupling = |i: usize| {
@@ -120,8 +239,19 @@ impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> 
             &trial.lu,
             &(d0.jac * s0 + d0.fu + coupling(0) + d0.fu_t * (h * T::D[0])),
         );
+        vq[0] = (gy[0].transpose() * (s0 + v[0]) + curvature(0)) * c_q;
         let mut arg = s0;
+        let mut arg_q = SMatrix::<f64, 1, P>::zeros();
         for i in 1..T::STAGES {
+            arg_q = if i <= T::OWN_ROWS {
+                let mut a = SMatrix::<f64, 1, P>::zeros();
+                for j in 0..i {
+                    a += vq[j] * T::A[i][j];
+                }
+                a
+            } else {
+                arg_q + vq[i - 1]
+            };
             arg = if i <= T::OWN_ROWS {
                 let mut a = s0;
                 for j in 0..i {
@@ -140,23 +270,34 @@ impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> 
                 b += d0.fu_t * (h * T::D[i]);
             }
             v[i] = solve_columns(&trial.lu, &b);
+            let mut bq = gy[i].transpose() * arg + gy[0].transpose() * v[i] + curvature(i);
+            for j in 0..i {
+                bq += vq[j] * (T::CC[i][j] * inv_h);
+            }
+            vq[i] = bq * c_q;
         }
         let s1 = arg + v[T::STAGES - 1];
-        if s1.iter().all(|x| x.is_finite()) {
+        let dq1 = self.sens.dq + arg_q + vq[T::STAGES - 1];
+        if s1.iter().all(|x| x.is_finite()) && dq1.iter().all(|x| x.is_finite()) {
             self.sens.s = s1;
+            self.sens.dq = dq1;
         } else {
             self.sens.valid = false;
         }
     }
 
-    fn step_lost(&mut self) {
+    fn step_lost(&mut self, sys: &S, dense: &Dense<N>, t1: f64) {
+        *self.q += quadrature_on_extension(sys, dense, t1);
         self.sens.valid = false;
     }
 
     /// The saltation of the sensitivity at the event: `S+ = D S- + (f+ - D f-) dt_e/du`,
-    /// `dt_e/du = -(g_y S-) / (g_y f-)`, `D` the reset map's Jacobian.
+    /// `dt_e/du = -(g_y S-) / (g_y f-)`, `D` the reset map's Jacobian. `q` does not jump; its
+    /// sensitivity moves by `(g(y+) - g(y-)) dt_e/du` (zero when the reset leaves `g`
+    /// unchanged, as the tensioner's does the pressure).
     fn event(&mut self, sys: &mut S, i: usize, t: f64, y: &mut SVector<f64, N>) {
         let f_minus = sys.rhs(t, y);
+        let g_minus = sys.integrand(y).0;
         let g = sys.event_gradient(i, t, y);
         let d = sys.apply_event_with_jacobian(i, t, y);
         if !self.sens.valid {
@@ -167,8 +308,13 @@ impl<'a, const N: usize, const P: usize, T: Tableau, S: InputSensitivity<N, P>> 
         let rate = g.dot(&f_minus);
         let dt_du = (g.transpose() * s) * (-1.0 / rate);
         let s_plus = d * s + (f_plus - d * f_minus) * dt_du;
-        if rate != 0.0 && s_plus.iter().all(|x| x.is_finite()) {
+        let dq_plus = self.sens.dq + dt_du * (sys.integrand(y).0 - g_minus);
+        if rate != 0.0
+            && s_plus.iter().all(|x| x.is_finite())
+            && dq_plus.iter().all(|x| x.is_finite())
+        {
             self.sens.s = s_plus;
+            self.sens.dq = dq_plus;
         } else {
             // A grazing event (g_y f- = 0): the event time does not depend smoothly on u.
             self.sens.valid = false;
@@ -357,16 +503,35 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         self.step_tracked(sys, t_stop, &mut NoTracking)
     }
 
-    /// [`Rosenbrock::step`], carrying the sensitivity `sens` of the state with respect to the
-    /// system's held inputs through the step and its event (staggered direct method: the
-    /// steps, their sizes and their error control are those of `step`, bit for bit).
-    pub fn step_with_sensitivity<S: InputSensitivity<N, P>, const P: usize>(
+    /// [`Rosenbrock::step`], adding to `q` the integral of the system's quadrature integrand
+    /// `g(y)` over the step ([`Quadrature`]), by the method's own stages: the steps are those
+    /// of `step`, bit for bit (`q` is not error-controlled).
+    pub fn step_with_quadrature<S: Quadrature<N>>(
         &mut self,
         sys: &mut S,
         t_stop: f64,
+        q: &mut f64,
+    ) -> Result<StepOutcome, SolverError> {
+        let mut integrated = Integrated::<T> {
+            q,
+            method: PhantomData,
+        };
+        self.step_tracked(sys, t_stop, &mut integrated)
+    }
+
+    /// [`Rosenbrock::step_with_quadrature`], also carrying the sensitivity `sens` of the state
+    /// (and of `q`, `sens.dq`) with respect to the system's held inputs through the step and
+    /// its event (staggered direct method: the steps, their sizes and their error control are
+    /// those of `step`, bit for bit).
+    pub fn step_with_sensitivity<S: InputSensitivity<N, P> + Quadrature<N>, const P: usize>(
+        &mut self,
+        sys: &mut S,
+        t_stop: f64,
+        q: &mut f64,
         sens: &mut Sensitivity<N, P>,
     ) -> Result<StepOutcome, SolverError> {
         let mut tracked = Tracked::<N, P, T> {
+            q,
             sens,
             method: PhantomData,
         };
@@ -526,7 +691,7 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
                         tr.y_new
                     }
                     None => {
-                        tracker.step_lost();
+                        tracker.step_lost(sys, &dense, t_event);
                         dense.at(t_event)
                     }
                 }

@@ -3,7 +3,7 @@
 //! (Robertson), tolerance proportionality, and event location.
 
 use hydraulic_tensioner::solver::{
-    Config, OdeSystem, Rodas4Tableau, Rodas5Tableau, Rosenbrock, StepOutcome, Tableau,
+    Config, OdeSystem, Quadrature, Rodas4Tableau, Rodas5Tableau, Rosenbrock, StepOutcome, Tableau,
 };
 use nalgebra::{SMatrix, SVector};
 
@@ -54,6 +54,84 @@ fn assert_order<T: Tableau>(range: std::ops::Range<f64>) {
             errors
         );
     }
+}
+
+/// The quadrature `q' = y^2 + y` of the forced problem (nonlinear, so its gradient row in the
+/// stage equations matters).
+impl Quadrature<1> for Forced {
+    fn integrand(&self, y: &SVector<f64, 1>) -> (f64, SVector<f64, 1>) {
+        (y[0] * y[0] + y[0], SVector::<f64, 1>::new(2.0 * y[0] + 1.0))
+    }
+    fn integrand_curvature(
+        &self,
+        _y: &SVector<f64, 1>,
+        a: &SVector<f64, 1>,
+        b: &SVector<f64, 1>,
+    ) -> f64 {
+        2.0 * a[0] * b[0]
+    }
+}
+
+/// `int_0^2 (y^2 + y) dt` of the exact solution, by composite Simpson on 20000 intervals.
+fn forced_quadrature_exact() -> f64 {
+    let n = 20_000;
+    let dt = 2.0 / n as f64;
+    let g = |t: f64| {
+        let y = forced_exact(t);
+        y * y + y
+    };
+    let mut sum = g(0.0) + g(2.0);
+    for i in 1..n {
+        sum += g(i as f64 * dt) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    sum * dt / 3.0
+}
+
+fn forced_quadrature_error<T: Tableau>(h: f64, exact: f64) -> f64 {
+    let mut solver = Rosenbrock::<1, T>::new(fixed_step::<1>(h), 0.0, SVector::<f64, 1>::new(1.0));
+    let mut plain = solver.clone();
+    let mut q = 0.0;
+    while solver.time() < 2.0 {
+        if solver
+            .step_with_quadrature(&mut Forced, 2.0, &mut q)
+            .unwrap()
+            == StepOutcome::StopReached
+        {
+            break;
+        }
+    }
+    // The quadrature rides along: the same steps to the bit.
+    plain.advance_to(&mut Forced, 2.0).unwrap();
+    assert_eq!(plain.state()[0].to_bits(), solver.state()[0].to_bits());
+    (q - exact).abs()
+}
+
+/// The quadrature integrated by the method's stages converges at the method's order.
+fn assert_quadrature_order<T: Tableau>(hs: &[f64], range: std::ops::Range<f64>) {
+    let exact = forced_quadrature_exact();
+    let errors: Vec<f64> = hs
+        .iter()
+        .map(|&h| forced_quadrature_error::<T>(h, exact))
+        .collect();
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(
+            range.contains(&order),
+            "observed quadrature order {} from errors {:?}",
+            order,
+            errors
+        );
+    }
+    println!("quadrature errors at h = {:?}: {:?}", hs, errors);
+}
+
+#[test]
+fn quadrature_has_the_methods_order() {
+    // RODAS4 from 0.05 on: between 0.2 and 0.1 its error changes sign (1.1e-6, -3.1e-8, then
+    // -4.3e-9, -3.4e-10, -2.4e-11, -1.6e-12: orders 3.7, 3.8, 3.9).
+    assert_quadrature_order::<Rodas4Tableau>(&[0.05, 0.025, 0.0125, 0.00625], 3.6..4.6);
+    // RODAS5 down to 0.0125 (at 0.00625 its error, 5e-14, meets the reference's rounding).
+    assert_quadrature_order::<Rodas5Tableau>(&[0.1, 0.05, 0.025, 0.0125], 4.5..6.0);
 }
 
 #[test]

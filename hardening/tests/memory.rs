@@ -144,6 +144,34 @@ fn instance_fits_its_budget_and_steps_do_not_allocate() {
     let ((), allocations, _) = steps(400..600, 1e-4);
     assert_eq!(allocations, 0, "a 1e-4 s communication step allocated");
 
+    // With the step Jacobian (sensitivities and the mean force's derivatives) neither.
+    let with_jacobian = Fmu::new("memory-jacobian", false);
+    let enabled = hydraulic_tensioner::variables::by_name("stepJacobian.enabled")
+        .unwrap()
+        .vr;
+    // SAFETY: live instance; arrays of length 1.
+    assert_eq!(
+        unsafe { fmi2SetBoolean(with_jacobian.c, &enabled, 1, &fmi2True) },
+        OK
+    );
+    with_jacobian.init();
+    for k in 0..1000 {
+        host_step(&with_jacobian, k, 1e-5, &outputs, &mut values);
+    }
+    let ((), allocations, _) = counted(|| {
+        for k in 1000..2000 {
+            host_step(&with_jacobian, k, 1e-5, &outputs, &mut values);
+        }
+        for k in 200..300 {
+            host_step(&with_jacobian, k, 1e-4, &outputs, &mut values);
+        }
+    });
+    assert_eq!(
+        allocations, 0,
+        "a communication step with stepJacobian.enabled allocated"
+    );
+    drop(with_jacobian);
+
     let ((), _, live) = counted(move || drop(fmu));
     assert!(
         live <= -(INSTANCE_BUDGET as isize / 64),

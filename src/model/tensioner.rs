@@ -431,8 +431,10 @@ impl Tensioner {
     }
 }
 
-impl OdeSystem<N> for Tensioner {
-    fn rhs(&self, t: f64, y: &State) -> State {
+impl Tensioner {
+    /// The right-hand side and the chamber pressure it computed.
+    #[inline(always)]
+    fn rhs_and_pressure(&self, t: f64, y: &State) -> (State, f64) {
         let c = &self.coef;
         let k = self.excitation.at(t);
         let f = self.flows(y);
@@ -452,10 +454,22 @@ impl OdeSystem<N> for Tensioner {
         let dr = a.rate.rate - a.excess * inflow * a.vm * inv_volume;
         if self.mode == BallMode::Free {
             let acc = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;
-            State::new(dz, y[W], acc, dr)
+            (State::new(dz, y[W], acc, dr), f.p)
         } else {
-            State::new(dz, 0.0, 0.0, dr)
+            (State::new(dz, 0.0, 0.0, dr), f.p)
         }
+    }
+}
+
+impl OdeSystem<N> for Tensioner {
+    fn rhs(&self, t: f64, y: &State) -> State {
+        self.rhs_and_pressure(t, y).0
+    }
+
+    /// The pressure comes with the right-hand side: the quadrature of the mean force needs it at
+    /// every stage, and its exponential is the right-hand side's own.
+    fn rhs_and_integrand(&self, t: f64, y: &State) -> (State, f64) {
+        self.rhs_and_pressure(t, y)
     }
 
     fn jacobian(&self, t: f64, y: &State) -> (SMatrix<f64, N, N>, State) {

@@ -33,6 +33,14 @@ pub trait OdeSystem<const N: usize> {
     /// Right-hand side `f(t, y)`.
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
 
+    /// `f(t, y)` and, for a system with a [`Quadrature`] whose right-hand side computes the
+    /// integrand anyway, `g(y)` (equal to `Quadrature::integrand(y).0`): the stepper keeps the
+    /// stages' values for the quadrature. NaN (the default) means "not computed": the
+    /// quadrature then evaluates `g` itself.
+    fn rhs_and_integrand(&self, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, f64) {
+        (self.rhs(t, y), f64::NAN)
+    }
+
     /// Jacobian `df/dy` and the partial derivative `df/dt` at `(t, y)`.
     fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
 

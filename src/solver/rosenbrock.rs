@@ -25,6 +25,9 @@ struct Trial<const N: usize> {
     args: [SVector<f64, N>; MAX_STAGES],
     /// The stages' increments `U_i`, for the sensitivities.
     u: [SVector<f64, N>; MAX_STAGES],
+    /// The quadrature's integrand at the stages' arguments where the right-hand side computed
+    /// it ([`OdeSystem::rhs_and_integrand`]; NaN where not, and at stage 0).
+    g: [f64; MAX_STAGES],
 }
 
 /// Forward sensitivity `S = dy/du` of the state with respect to `P` inputs held over the
@@ -93,6 +96,25 @@ fn stage_integrands<const N: usize, T: Tableau, S: Quadrature<N>>(
     (g, gy)
 }
 
+/// The integrand at the stages' arguments of `trial`, reusing the right-hand side's values
+/// where it computed them, and its gradient at the step's start: all the quadrature without
+/// sensitivities needs (one evaluation of `g` per step instead of one per stage).
+#[inline(always)]
+fn stage_values<const N: usize, T: Tableau, S: Quadrature<N>>(
+    sys: &S,
+    trial: &Trial<N>,
+) -> ([f64; MAX_STAGES], SVector<f64, N>) {
+    let (g0, gy0) = sys.integrand(&trial.args[0]);
+    let mut g = trial.g;
+    g[0] = g0;
+    for i in 1..T::STAGES {
+        if g[i].is_nan() {
+            g[i] = sys.integrand(&trial.args[i]).0;
+        }
+    }
+    (g, gy0)
+}
+
 /// The increment of the quadrature `q' = g(y)` over the step `trial` of `h`, from the
 /// integrand at the stages `g` and its gradient at the start `gy0`: the method's own stage
 /// equations for the system `(y, q)`, whose Jacobian has the row `g_y` and a zero column for
@@ -157,8 +179,8 @@ struct Integrated<'a, T: Tableau> {
 impl<'a, const N: usize, T: Tableau, S: Quadrature<N>> Tracker<N, S> for Integrated<'a, T> {
     #[inline(always)]
     fn step_taken(&mut self, sys: &S, _: f64, _: &SVector<f64, N>, h: f64, trial: &Trial<N>) {
-        let (g, gy) = stage_integrands::<N, T, S>(sys, trial);
-        *self.q += quadrature_increment::<N, T>(&g, &gy[0], h, trial);
+        let (g, gy0) = stage_values::<N, T, S>(sys, trial);
+        *self.q += quadrature_increment::<N, T>(&g, &gy0, h, trial);
     }
     fn step_lost(&mut self, sys: &S, dense: &Dense<N>, t1: f64) {
         *self.q += quadrature_on_extension(sys, dense, t1);
@@ -741,21 +763,22 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         // instructions); the stages a method does not have are skipped at compile time.
         u[0] = lu.solve(&(f0 + ft * (h * T::D[0])));
         let mut args = [y; MAX_STAGES];
+        let mut g = [f64::NAN; MAX_STAGES];
         let mut arg = y;
-        arg = self.stage::<S, 1>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 1>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
         args[1] = arg;
-        arg = self.stage::<S, 2>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 2>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
         args[2] = arg;
-        arg = self.stage::<S, 3>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 3>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
         args[3] = arg;
-        arg = self.stage::<S, 4>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 4>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
         args[4] = arg;
-        arg = self.stage::<S, 5>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+        arg = self.stage::<S, 5>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
         args[5] = arg;
         if T::STAGES > 6 {
-            arg = self.stage::<S, 6>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+            arg = self.stage::<S, 6>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
             args[6] = arg;
-            arg = self.stage::<S, 7>(sys, &lu, &mut u, t, &y, &arg, h, inv_h, ft);
+            arg = self.stage::<S, 7>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
             args[7] = arg;
         }
         // Stiffly accurate: the new solution is the last stage's argument plus its increment,
@@ -785,13 +808,15 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
             lu,
             args,
             u,
+            g,
         })
     }
 
     /// Stage `I` (1 to `T::STAGES - 1`) of a trial: its right-hand side at its argument (up to
     /// `T::OWN_ROWS`: `y + sum_j A[I][j] U_j`; after it: the previous argument `prev` plus the
     /// previous increment), the coupling to the earlier increments, the time-derivative term,
-    /// and the solve for `U_I`. Returns the stage's argument.
+    /// and the solve for `U_I`; the quadrature's integrand there if the right-hand side gave
+    /// it, into `g[I]`. Returns the stage's argument.
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     #[inline(always)]
     fn stage<S: OdeSystem<N>, const I: usize>(
@@ -799,6 +824,7 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         sys: &S,
         lu: &SmallLu<N>,
         u: &mut [SVector<f64, N>; MAX_STAGES],
+        g: &mut [f64; MAX_STAGES],
         t: f64,
         y: &SVector<f64, N>,
         prev: &SVector<f64, N>,
@@ -816,7 +842,8 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
             prev + u[I - 1]
         };
         self.stats.rhs_evals += 1;
-        let mut b = sys.rhs(t + T::C[I] * h, &arg);
+        let (mut b, g_i) = sys.rhs_and_integrand(t + T::C[I] * h, &arg);
+        g[I] = g_i;
         for j in 0..I {
             b += u[j] * (T::CC[I][j] * inv_h);
         }

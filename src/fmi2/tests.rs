@@ -1614,3 +1614,44 @@ fn mean_force_is_always_on_and_restored_bit_for_bit_by_rollback_and_serializatio
     fmu.free_state(saved);
     other.free_state(restored);
 }
+
+#[test]
+fn mean_force_at_the_default_tolerance_is_as_accurate_as_the_step_end_force() {
+    // Over the second cycle of the baseline sine: FMean and F at the default tolerance against
+    // the same run at rtol 1e-10, relative to the peak force.
+    for &h in &[1e-5f64, 1e-4] {
+        let default = Fmu::new();
+        default.init();
+        let reference = tight();
+        let (a, f) = (0.2e-3f64, 100.0f64);
+        let n = (1.0 / f / h).round() as usize;
+        drive_sine(&default, a, f, h, 0, n);
+        drive_sine(&reference, a, f, h, 0, n);
+        let (mut err_mean, mut err_end, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+        for k in n..2 * n {
+            drive_sine(&default, a, f, h, k, 1);
+            drive_sine(&reference, a, f, h, k, 1);
+            let d = [default.get(vr::PLUNGER_FMEAN), default.get(vr::PLUNGER_F)];
+            let r = [
+                reference.get(vr::PLUNGER_FMEAN),
+                reference.get(vr::PLUNGER_F),
+            ];
+            err_mean = err_mean.max((d[0] - r[0]).abs());
+            err_end = err_end.max((d[1] - r[1]).abs());
+            peak = peak.max(r[1]);
+        }
+        println!(
+            "h = {:e} s, default tolerance: largest error over the second cycle (of the peak {:.1} N): FMean {:.1e}, F {:.1e}",
+            h,
+            peak,
+            err_mean / peak,
+            err_end / peak
+        );
+        assert!(
+            err_mean <= 2.0 * err_end + 1e-9 * peak,
+            "{} {}",
+            err_mean,
+            err_end
+        );
+    }
+}

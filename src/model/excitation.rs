@@ -103,3 +103,71 @@ impl Excitation {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Excitation;
+
+    /// `mean_stroke` against composite Simpson of `at(t).s` on 2000 intervals.
+    #[test]
+    fn mean_stroke_is_the_mean_of_the_stroke() {
+        let cases = [
+            (
+                Excitation::Polynomial {
+                    t0: 0.3,
+                    s0: 1e-4,
+                    v0: 0.2,
+                    a0: -300.0,
+                },
+                0.3,
+                1e-4,
+            ),
+            // An interval that starts after the path's own start.
+            (
+                Excitation::Polynomial {
+                    t0: 0.3,
+                    s0: 1e-4,
+                    v0: 0.2,
+                    a0: -300.0,
+                },
+                0.30002,
+                1e-4,
+            ),
+            (
+                Excitation::Sine {
+                    amplitude: 2e-4,
+                    omega: 628.3,
+                },
+                0.0123,
+                1e-3,
+            ),
+            (
+                Excitation::Sine {
+                    amplitude: 2e-4,
+                    omega: 628.3,
+                },
+                0.0123,
+                1e-7,
+            ),
+        ];
+        for (e, t0, tau) in cases {
+            let n = 2000;
+            let dt = tau / n as f64;
+            let mut sum = e.at(t0).s + e.at(t0 + tau).s;
+            for i in 1..n {
+                sum += e.at(t0 + i as f64 * dt).s * if i % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            let simpson = sum * dt / 3.0 / tau;
+            let mean = e.mean_stroke(t0, tau);
+            assert!(
+                (mean - simpson).abs() <= 1e-12 * simpson.abs() + 1e-18,
+                "{:?} over [{}, +{}]: {} against {}",
+                e,
+                t0,
+                tau,
+                mean,
+                simpson
+            );
+        }
+    }
+}

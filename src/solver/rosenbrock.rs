@@ -99,6 +99,8 @@ fn stage_integrands<const N: usize, T: Tableau, S: Quadrature<N>>(
 /// The integrand at the stages' arguments of `trial`, reusing the right-hand side's values
 /// where it computed them, and its gradient at the step's start: all the quadrature without
 /// sensitivities needs (one evaluation of `g` per step instead of one per stage).
+// The stage index picks the value and the argument alike.
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn stage_values<const N: usize, T: Tableau, S: Quadrature<N>>(
     sys: &S,

@@ -240,13 +240,14 @@ fn rig_converges_as_the_tolerance_tightens() {
 
 #[test]
 fn pressure_stays_positive_and_finite_when_refill_cannot_keep_up() {
-    // Dry supply, large fast stroke: the chamber is pulled far below ambient pressure.
+    // Dry supply (the lowest admissible, 1 kPa absolute), large fast stroke: the chamber is
+    // pulled far below ambient pressure.
     let p = Params {
         oil_air_content: 1e-4,
         ..Params::default()
     };
     for &(supply, freq, amp) in &[
-        (0.0, 400.0, 0.5e-3),
+        (1.0e3, 400.0, 0.5e-3),
         (501_325.0, 1000.0, 1e-3),
         (101_325.0, 50.0, 1e-3),
     ] {

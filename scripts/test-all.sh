@@ -11,7 +11,8 @@
 #   4. fmu-pack --require-win64, twice: the two FMUs must be byte-identical (reproducible)
 #   5. the win64 DLL from the FMU under wine against the linux64 .so from the FMU
 #      (scripts/win64/test-wine.sh)
-#   6. fmu-tests: the FMU imported by rust-fmi
+#   6. docs/cli.md's examples checked against the program (scripts/cli-examples.py --check);
+#      fmu-tests: the FMU imported by rust-fmi
 #   7. the FMPy harness (tests/fmpy/run.sh): validate_fmu, simulate_fmu vs the rig
 #   8. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
 #      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min)
@@ -35,6 +36,7 @@
 #   wine64 wine               runs that .exe and the DLL
 #   python3 python3-venv      the FMPy harness' virtual environment (tests/fmpy/.venv)
 #   valgrind                  memcheck (scripts/valgrind.sh, scripts/valgrind-fmpy.sh)
+#   jq                        one example of docs/cli.md (scripts/cli-examples.py)
 # The machine's own Rust toolchain (rustup: cargo, rustfmt, clippy) is assumed.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -51,7 +53,7 @@ done
 started=$SECONDS
 step() { printf '\n==> [%ss] %s\n' "$((SECONDS - started))" "$*"; }
 
-packages=(libclang-dev clang python3 python3-venv valgrind)
+packages=(libclang-dev clang python3 python3-venv valgrind jq)
 if ((win64)); then
     packages+=(rustc cargo libstd-rust-dev-windows gcc-mingw-w64-x86-64 wine64 wine)
 fi
@@ -135,6 +137,9 @@ EOF
     scripts/win64/test-wine.sh "$unpacked/binaries/win64/HydraulicTensioner.dll" \
         "$unpacked/binaries/linux64/HydraulicTensioner.so" "$guid" "$vr_s" "$vr_v" "$vr_f"
 fi
+
+step "docs/cli.md's examples are the program's output (scripts/cli-examples.py --check)"
+python3 scripts/cli-examples.py --check --tensioner "$target_dir/debug/tensioner"
 
 step "fmu-tests (the FMU through rust-fmi)"
 HYDRAULIC_TENSIONER_FMU=$fmu cargo test -p fmu-tests

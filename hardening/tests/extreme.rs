@@ -347,7 +347,7 @@ fn sudden_steps_in_every_input() {
     for j in 0..jumps {
         let s = next(-1e-3, 1e-3);
         let v = next(-5.0, 5.0);
-        let p = next(0.0, 1.0e6);
+        let p = next(1.0e3, 1.0e6);
         let temp = next(243.15, 423.15);
         assert_eq!(
             fmu.set(

@@ -1,0 +1,654 @@
+"""The hydraulic tensioner FMU as a mechanical port, and three ways to couple it to a host.
+
+The FMU (FMI 2.0 Co-Simulation) takes the plunger's stroke ``plunger.s`` (m, into the
+housing, compression positive) and velocity ``plunger.v`` (m/s) as inputs, holds them over a
+communication step as ``s_k + v_k tau`` and returns the force on the guide ``plunger.F`` (N,
+outward positive) at the step's end, ``t + h``.
+
+A host (a multibody code) advances its own mechanical state over ``[t, t+h]``. How it gets the
+force it needs *during* that step is the coupling:
+
+``explicit``
+    The plain loop: step the FMU with the host's ``(s_k, v_k)``, apply the returned force
+    ``F(t+h)`` over the host's next step (zero-order hold). One FMU step per host step.
+    Conditionally stable: the oil column is a stiff spring (1e6-1e7 N/m) acting on a light
+    plunger, and the delay of one step makes ``omega h`` of order one unstable. Also mass
+    inconsistent: the FMU's stroke at ``t+h`` is ``s_k + h v_k``, not the host's ``s_{k+1}``,
+    so the chamber's volume jumps at every communication point.
+
+``stabilised``
+    At most two FMU steps per host step, with the FMU's interface Jacobian (``plunger.dF_ds``,
+    ``plunger.dF_dv``): save the FMU state, predictor step with ``(s_k, v_pred)`` giving
+    ``F1, K, C``; the host solves its (trapezoidal) step implicitly with the linearised force
+    ``F(t+h) ~ F1 + C (v_mean - v_pred)``, ``v_mean = (s_{k+1} - s_k)/h``; restore and redo
+    the FMU step with ``(s_k, v_mean)``: the FMU's stroke at ``t+h`` is then exactly the
+    host's ``s_{k+1}`` (mass consistent). See :func:`linearised_force` and docs/coupling.md.
+
+``iterated``
+    The reference: rollback iteration of the same implicit step to convergence of
+    ``v_mean`` (Newton with the FMU's ``C`` when it has one, else secant after a rolled-back
+    finite difference). Several FMU steps per host step.
+
+``fd3``
+    The baseline the issue measured: the stabilised scheme with ``C`` from a rolled-back
+    finite difference instead of the FMU's Jacobian: three FMU steps per host step. Used also
+    as the development fallback of ``stabilised`` when the FMU lacks the Jacobian outputs
+    (named ``stabilised-fd`` then, never silently).
+
+The host used by the study and the tests is :class:`MassChainLoad`: a mass on the plunger, the
+chain as a tension-only spring pulling the plunger into the housing, a sinusoidal load. Its
+step solver :meth:`MassChainLoad.solve_step` takes the FMU force as an affine function of the
+step's mean velocity, :class:`LinearisedForce`, which is also what the Exudyn drive turns
+into a spring-damper (:meth:`LinearisedForce.spring_damper`).
+
+The FMU path: argument, else the environment variable ``HYDRAULIC_TENSIONER_FMU``, else
+``target/fmu/HydraulicTensioner.fmu`` under the repository root (:func:`default_fmu_path`).
+"""
+
+from __future__ import annotations
+
+import collections
+import ctypes
+import math
+import os
+import shutil
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+__all__ = [
+    "FmuStepError", "FmuPort", "default_fmu_path", "LinearisedForce", "linearised_force",
+    "MassChainLoad", "StepResult", "Coupling", "Explicit", "Stabilised", "Iterated", "Fd3",
+    "make_coupling", "COUPLINGS", "static_equilibrium",
+]
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+def default_fmu_path() -> str:
+    """``$HYDRAULIC_TENSIONER_FMU``, else ``<repo>/target/fmu/HydraulicTensioner.fmu``."""
+    return os.environ.get("HYDRAULIC_TENSIONER_FMU",
+                          str(REPO_ROOT / "target" / "fmu" / "HydraulicTensioner.fmu"))
+
+
+# --------------------------------------------------------------------------------------------
+# The FMU as a port
+# --------------------------------------------------------------------------------------------
+
+class FmuStepError(RuntimeError):
+    """An FMU call of a communication step returned fmi2Error/fmi2Discard/fmi2Fatal (or a
+    non-finite force). Carries the FMU's log messages, the step (t, h) and the inputs (s, v)."""
+
+    def __init__(self, function: str, status: int, t: float, h: float, s: float, v: float,
+                 log: Sequence[str]):
+        self.function, self.status = function, status
+        self.t, self.h, self.s, self.v = t, h, s, v
+        self.log = list(log)
+        label = {1: "fmi2Warning", 2: "fmi2Discard", 3: "fmi2Error", 4: "fmi2Fatal"}.get(
+            status, f"status {status}")
+        last = self.log[-1] if self.log else "(the FMU logged nothing)"
+        hint = (f"the host's inputs left the model's range or its integrator failed over the "
+                f"step: try a communication step of {h / 10:.3g} s (h/10), or the "
+                f"'stabilised' coupling (an implicit host step with the FMU's Jacobian) at "
+                f"this step")
+        super().__init__(f"{function} -> {label} at t={t:.9g} s, h={h:.3g} s, "
+                         f"plunger.s={s:.6g} m, plunger.v={v:.6g} m/s. FMU: {last}. Hint: {hint}")
+
+
+_STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+
+class FmuPort:
+    """The tensioner FMU through FMPy's FMU2Slave (a real importer): one fmi2DoStep per
+    communication step.
+
+    ``fmu_seconds`` is the wall time spent inside FMU calls (perf_counter around each call),
+    ``steps`` the number of fmi2DoStep calls. The FMU's log messages (all categories, logging
+    on) are kept in ``messages`` (the last 200) and printed when ``log`` is true.
+    """
+
+    def __init__(self, fmu_path: str | None = None, start_values: dict | None = None,
+                 tolerance: float | None = None, instance_name: str = "tensioner",
+                 log: bool = False,
+                 jacobian_names: tuple[str, str] = ("plunger.dF_ds", "plunger.dF_dv")):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
+                               fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                               fmi2CallbackLoggerTYPE)
+        from fmpy.fmi1 import calloc, free
+
+        self.fmu_path = str(fmu_path or default_fmu_path())
+        if not Path(self.fmu_path).is_file():
+            raise FileNotFoundError(f"{self.fmu_path} not found (set HYDRAULIC_TENSIONER_FMU "
+                                    f"or build it: cargo run --release -p fmu-pack)")
+        self.start_values = dict(start_values or {})
+        self.tolerance = tolerance
+        self.log = log
+        self.messages: collections.deque[str] = collections.deque(maxlen=200)
+        self.fmu_seconds = 0.0
+        self.steps = 0
+        self.t = 0.0
+
+        self.model_description = md = read_model_description(self.fmu_path)
+        if md.coSimulation is None:
+            raise ValueError(f"{self.fmu_path} is not a Co-Simulation FMU")
+        self.can_get_set_state = bool(md.coSimulation.canGetAndSetFMUstate)
+        self._vars = {v.name: v for v in md.modelVariables}
+        self._vr = {v.name: v.valueReference for v in md.modelVariables}
+        self._jac_names = jacobian_names
+        self._unzip = extract(self.fmu_path, unzipdir=tempfile.mkdtemp(prefix="tensioner-fmu-"))
+
+        # FMI's logger is printf-like (variadic); a ctypes callback sees only the format
+        # (this FMU logs its errors as ("%s", text)). FMPy's C logger proxy formats the
+        # message first and then calls ours.
+        def logger(_env, instance, status, category, message):
+            msg = (message or b"").decode(errors="replace")
+            text = (f"[{_STATUS[status] if 0 <= status < 6 else status}] "
+                    f"{(category or b'').decode(errors='replace')}: {msg}")
+            self.messages.append(text)
+            if self.log:
+                print(f"{(instance or b'').decode(errors='replace')} {text}")
+
+        self._callbacks = fmi2CallbackFunctions()
+        self._logger = fmi2CallbackLoggerTYPE(logger)
+        self._callbacks.logger = self._logger
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:
+            from fmpy.logging import addLoggerProxy
+            addLoggerProxy(ctypes.byref(self._callbacks))
+        except Exception as exc:  # then messages keep their printf format ("%s")
+            self.messages.append(f"(no FMPy logger proxy: {exc})")
+
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self._unzip,
+                             modelIdentifier=md.coSimulation.modelIdentifier,
+                             instanceName=instance_name)
+        t0 = time.perf_counter()
+        self.fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
+        self.fmu_seconds += time.perf_counter() - t0
+        # Raw ctypes functions (FMPy's wrappers check the status and raise without context;
+        # we check it ourselves to raise FmuStepError with the FMU's message).
+        fn = self.fmu._functions
+        self._c = self.fmu.component
+        self._setReal, self._getReal = fn["fmi2SetReal"], fn["fmi2GetReal"]
+        self._doStep = fn["fmi2DoStep"]
+        self._in_vr = (ctypes.c_uint * 2)(self._vr["plunger.s"], self._vr["plunger.v"])
+        self._in_val = (ctypes.c_double * 2)()
+        self._F_vr = (ctypes.c_uint * 1)(self._vr["plunger.F"])
+        self._F_val = (ctypes.c_double * 1)()
+        if self.has_jacobian():
+            self._jac_vr = (ctypes.c_uint * 2)(*(self._vr[n] for n in jacobian_names))
+            self._jac_val = (ctypes.c_double * 2)()
+        self._terminated = False
+
+    # -- set-up -------------------------------------------------------------------------------
+    def _set_start_value(self, name: str, value) -> None:
+        var = self._vars[name]
+        vr = [var.valueReference]
+        if var.type == "Real":
+            self.fmu.setReal(vr, [float(value)])
+        elif var.type in ("Integer", "Enumeration"):
+            self.fmu.setInteger(vr, [int(value)])
+        elif var.type == "Boolean":
+            self.fmu.setBoolean(vr, [bool(value)])
+        else:
+            self.fmu.setString(vr, [str(value)])
+
+    def start(self, t0: float, s0: float, v0: float) -> None:
+        """fmi2SetupExperiment(tolerance, t0), the start values, the inputs (s0, v0), enter and
+        exit initialization mode."""
+        tic = time.perf_counter()
+        self.fmu.setupExperiment(tolerance=self.tolerance, startTime=t0)
+        for name, value in self.start_values.items():
+            self._set_start_value(name, value)
+        self.fmu.setReal([self._vr["plunger.s"], self._vr["plunger.v"]], [s0, v0])
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+        self.fmu_seconds += time.perf_counter() - tic
+        self.t = t0
+
+    # -- stepping -----------------------------------------------------------------------------
+    def step(self, t: float, h: float, s: float, v: float) -> float:
+        """Set plunger.s/plunger.v, fmi2DoStep(t, h); return plunger.F at t+h."""
+        self._in_val[0] = s
+        self._in_val[1] = v
+        tic = time.perf_counter()
+        st = self._setReal(self._c, self._in_vr, 2, self._in_val)
+        if st > 1:
+            self.fmu_seconds += time.perf_counter() - tic
+            raise FmuStepError("fmi2SetReal", st, t, h, s, v, self.messages)
+        st = self._doStep(self._c, t, h, 1)
+        self.steps += 1
+        if st > 1:
+            self.fmu_seconds += time.perf_counter() - tic
+            raise FmuStepError("fmi2DoStep", st, t, h, s, v, self.messages)
+        self._getReal(self._c, self._F_vr, 1, self._F_val)
+        self.fmu_seconds += time.perf_counter() - tic
+        F = self._F_val[0]
+        if not math.isfinite(F):
+            raise FmuStepError("fmi2GetReal(plunger.F)", 3, t, h, s, v,
+                               list(self.messages) + [f"plunger.F = {F}"])
+        self.t = t + h
+        return F
+
+    def get(self, *names: str) -> list[float]:
+        """Real variables by name (value references from the model description)."""
+        tic = time.perf_counter()
+        out = self.fmu.getReal([self._vr[n] for n in names])
+        self.fmu_seconds += time.perf_counter() - tic
+        return out
+
+    def has_jacobian(self) -> bool:
+        """True when the FMU has the interface-Jacobian outputs (plunger.dF_ds, plunger.dF_dv)."""
+        return all(n in self._vr for n in self._jac_names)
+
+    def jacobian(self) -> tuple[float, float]:
+        """(dF/ds, dF/dv) of the last step: d plunger.F(t+h)/d s_k (N/m) and d plunger.F(t+h)/
+        d v_k (N.s/m), inputs held as s_k + v_k tau, from the FMU's outputs."""
+        if not self.has_jacobian():
+            raise RuntimeError(f"{self.fmu_path} has no interface-Jacobian outputs "
+                               f"{self._jac_names}; use the 'fd3' coupling (or "
+                               f"Stabilised(jacobian='fd'), development only)")
+        tic = time.perf_counter()
+        self._getReal(self._c, self._jac_vr, 2, self._jac_val)
+        self.fmu_seconds += time.perf_counter() - tic
+        return self._jac_val[0], self._jac_val[1]
+
+    # -- rollback -----------------------------------------------------------------------------
+    def save(self):
+        """fmi2GetFMUstate (with the communication time of the port)."""
+        tic = time.perf_counter()
+        state = self.fmu.getFMUstate()
+        self.fmu_seconds += time.perf_counter() - tic
+        return (state, self.t)
+
+    def restore(self, state) -> None:
+        """fmi2SetFMUstate: a repeated step then gives bit-identical outputs."""
+        tic = time.perf_counter()
+        self.fmu.setFMUstate(state[0])
+        self.fmu_seconds += time.perf_counter() - tic
+        self.t = state[1]
+
+    def free(self, state) -> None:
+        """fmi2FreeFMUstate."""
+        tic = time.perf_counter()
+        self.fmu.freeFMUstate(state[0])
+        self.fmu_seconds += time.perf_counter() - tic
+
+    def terminate(self) -> None:
+        """fmi2Terminate (when it was initialised without error), fmi2FreeInstance, and the
+        extracted FMU is removed."""
+        if self._terminated:
+            return
+        self._terminated = True
+        try:
+            try:
+                self.fmu.terminate()
+            except Exception:  # after an fmi2Error the instance may refuse; free it anyway
+                pass
+            self.fmu.freeInstance()
+        finally:
+            shutil.rmtree(self._unzip, ignore_errors=True)
+
+    def __enter__(self) -> "FmuPort":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.terminate()
+
+
+# --------------------------------------------------------------------------------------------
+# The linearised force: one definition for the test host and the Exudyn drive
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class LinearisedForce:
+    """``plunger.F(t+h)`` as an affine function of the host's step, from a predictor step:
+
+        F(t+h) ~ F1 + K (s_k - s_pred) + C (v_mean - v_pred),   v_mean = (s_{k+1} - s_k) / h
+
+    where ``(s_pred, v_pred)`` were the predictor's inputs, ``F1`` its force, ``K = dF/ds_k``
+    and ``C = dF/dv_k`` the FMU's Jacobian of that step (inputs held as s_k + v_k tau). The
+    FMU's own stroke at t+h is ``s_k + h v_mean = s_{k+1}``: the corrector step with
+    ``(s_k, v_mean)`` is mass consistent.
+    """
+    F1: float
+    K: float
+    C: float
+    s_pred: float
+    v_pred: float
+    h: float
+
+    def at_mean_velocity(self, s_k: float, v_mean: float) -> float:
+        """The force for a step from s_k with mean velocity v_mean."""
+        return self.F1 + self.K * (s_k - self.s_pred) + self.C * (v_mean - self.v_pred)
+
+    def at_end(self, s_k: float, s_next: float) -> float:
+        """The force for a step from s_k to s_next (v_mean = (s_next - s_k)/h)."""
+        return self.at_mean_velocity(s_k, (s_next - s_k) / self.h)
+
+    def affine_in_v_mean(self, s_k: float) -> tuple[float, float]:
+        """(a, c) with F(t+h) ~ a + c v_mean."""
+        return self.F1 + self.K * (s_k - self.s_pred) - self.C * self.v_pred, self.C
+
+    def spring_damper(self, s_k: float) -> tuple[float, float, float]:
+        """The force as a spring on the step's end stroke, for a host's implicit step (Exudyn):
+        ``F(t+h) = offset + stiffness (s_{k+1} - s_ref)``, returned as (stiffness, s_ref,
+        offset) with stiffness = C/h (N/m), s_ref = s_k + h v_pred, offset = F1 + K (s_k -
+        s_pred). No damping term: the mean velocity of the step *is* the stroke increment
+        over h, so the damping C acts as a stiffness C/h on s_{k+1}; that makes it
+        independent of the host's velocity update (trapezoidal, generalized-alpha, ...).
+        With a trapezoidal host (v_mean = (v_k + v_{k+1})/2) an equivalent damper form is
+        ``F1' + (C/2) (v_{k+1} - (2 v_pred - v_k))``."""
+        return self.C / self.h, s_k + self.h * self.v_pred, self.F1 + self.K * (s_k - self.s_pred)
+
+
+def linearised_force(F1: float, K: float, C: float, s_pred: float, v_pred: float,
+                     h: float) -> LinearisedForce:
+    """The linearised FMU force of a step from the predictor's (F1, K, C) at (s_pred, v_pred);
+    see :class:`LinearisedForce`."""
+    return LinearisedForce(F1, K, C, s_pred, v_pred, h)
+
+
+# --------------------------------------------------------------------------------------------
+# The test host: a mass on the plunger, a tension-only chain spring, a sinusoidal load
+# --------------------------------------------------------------------------------------------
+
+@dataclass
+class MassChainLoad:
+    """Mass ``m`` on the plunger (arm inertia reduced to it), state (s, v) with s into the
+    housing. Forces on the mass along +s: the chain, a tension-only spring that pulls the
+    plunger in, ``max(0, preload - k_chain s)`` (preload at s = 0: stretching the chain moves
+    the plunger out); the load ``amplitude sin(2 pi f t)``; minus the FMU's force (outward).
+
+    The step is trapezoidal: s_{k+1} = s_k + h v_mean, v_mean = (v_k + v_{k+1})/2,
+    m (v_{k+1} - v_k) = h/2 (f_k + f_{k+1}) for chain and load; the FMU's impulse over the
+    step is given by the coupling: h/2 (F_k + F(t+h)) with F(t+h) affine in v_mean
+    (``fmu_hold=False``), or h F held (``fmu_hold=True``, the explicit loop).
+    """
+    m: float
+    k_chain: float = 2e5
+    preload: float = 400.0
+    amplitude: float = 300.0
+    frequency: float = 150.0
+    s: float = 0.0
+    v: float = 0.0
+    t: float = 0.0
+
+    def chain(self, s: float) -> float:
+        return max(0.0, self.preload - self.k_chain * s)
+
+    def chain_stiffness(self, s: float) -> float:
+        """d(chain)/ds."""
+        return -self.k_chain if self.preload - self.k_chain * s > 0.0 else 0.0
+
+    def load(self, t: float) -> float:
+        return self.amplitude * math.sin(2.0 * math.pi * self.frequency * t)
+
+    def solve_step(self, h: float, F_k: float, a: float, c: float,
+                   fmu_hold: bool = False, extra_impulse: float = 0.0) -> float:
+        """The step's mean velocity v_mean with the FMU force at t+h = a + c v_mean (c = 0 for
+        a known force). Does not change the state (see :meth:`advance`)."""
+        s0, v0, t = self.s, self.v, self.t
+        ext0 = self.chain(s0) + self.load(t)
+        L1 = self.load(t + h)
+
+        def residual(vm: float) -> tuple[float, float]:
+            s1 = s0 + h * vm
+            Ff = a + c * vm
+            if fmu_hold:
+                imp_fmu, dimp = h * Ff, h * c
+            else:
+                imp_fmu, dimp = 0.5 * h * (F_k + Ff), 0.5 * h * c
+            r = 2.0 * self.m * (vm - v0) - 0.5 * h * (ext0 + self.chain(s1) + L1) \
+                + imp_fmu - extra_impulse
+            dr = 2.0 * self.m - 0.5 * h * h * self.chain_stiffness(s1) + dimp
+            return r, dr
+
+        vm = v0
+        for _ in range(50):  # piecewise linear and monotone: Newton ends in 1-3 iterations
+            r, dr = residual(vm)
+            dv = -r / dr
+            vm += dv
+            if abs(dv) <= 1e-15 * max(1.0, abs(vm)):
+                break
+        return vm
+
+    def advance(self, h: float, v_mean: float) -> None:
+        """Commit the step: s += h v_mean, v = 2 v_mean - v, t += h."""
+        self.s += h * v_mean
+        self.v = 2.0 * v_mean - self.v
+        self.t += h
+
+    def at_rest_residual(self, s: float, F_tensioner: float) -> float:
+        """Chain minus tensioner force at stroke s (zero at static equilibrium)."""
+        return self.chain(s) - F_tensioner
+
+
+# --------------------------------------------------------------------------------------------
+# Couplings
+# --------------------------------------------------------------------------------------------
+
+@dataclass
+class StepResult:
+    F: float            # the FMU's force at t+h (as stepped, i.e. the committed FMU state)
+    fmu_steps: int      # fmi2DoStep calls this host step
+    iterations: int = 1
+
+
+class Coupling:
+    """A coupling strategy: ``step(port, host, h)`` advances both over one host step."""
+    name = "coupling"
+
+    def __init__(self) -> None:
+        self.F = math.nan  # the FMU's force at the host's current time
+
+    def start(self, port: FmuPort, host: MassChainLoad) -> None:
+        port.start(host.t, host.s, host.v)
+        self.F = port.get("plunger.F")[0]
+
+    def step(self, port: FmuPort, host: MassChainLoad, h: float) -> StepResult:
+        raise NotImplementedError
+
+
+class Explicit(Coupling):
+    """The plain loop: FMU step with (s_k, v_k), then the host's step with that force held."""
+    name = "explicit"
+
+    def step(self, port, host, h):
+        F1 = port.step(host.t, h, host.s, host.v)
+        vm = host.solve_step(h, self.F, F1, 0.0, fmu_hold=True)
+        host.advance(h, vm)
+        self.F = F1
+        return StepResult(F1, 1)
+
+
+def _fd_jacobian(port: FmuPort, state, t: float, h: float, s: float, v: float, F_v: float,
+                 rel: float = 1e-6) -> float:
+    """dF(t+h)/dv by a rolled-back forward difference (one more FMU step; leaves the FMU at
+    the perturbed step, the caller restores). The increment is relative to the step's
+    velocity scale with a floor of 1e-6 m/s."""
+    dv = rel * max(abs(v), 1.0)
+    port.restore(state)
+    F_d = port.step(t, h, s, v + dv)
+    return (F_d - F_v) / dv
+
+
+class Stabilised(Coupling):
+    """Predictor step with (s_k, v_pred) -> F1, K, C; the host's implicit step with the
+    linearised force; restore; corrector step with (s_k, v_mean): two FMU steps per host step.
+
+    ``jacobian='fmu'`` uses the FMU's outputs (raises when absent); ``'fd'`` a rolled-back
+    finite difference (development fallback, three FMU steps: that is :class:`Fd3`).
+    ``predictor``: 'v' (v_pred = v_k) or 'extrapolate' (v_pred = 2 v_mean,k-1 - v_mean,k-2,
+    clamped to the previous step's range). ``defect``: carry the impulse the linearisation
+    missed, h/2 (F_corrector - F_linear), into the next step (momentum consistent).
+    """
+    name = "stabilised"
+
+    def __init__(self, jacobian: str = "fmu", predictor: str = "v", defect: bool = True):
+        super().__init__()
+        if jacobian not in ("fmu", "fd"):
+            raise ValueError(jacobian)
+        self.jacobian, self.predictor, self.defect = jacobian, predictor, defect
+        if jacobian == "fd":
+            self.name = "stabilised-fd"
+        self._vm_hist: list[float] = []
+        self._carry = 0.0
+        self.last_linear: LinearisedForce | None = None
+
+    def start(self, port, host):
+        super().start(port, host)
+        if self.jacobian == "fmu" and not port.has_jacobian():
+            port.jacobian()  # raises with the reason
+
+    def _v_pred(self, host: MassChainLoad) -> float:
+        if self.predictor == "extrapolate" and len(self._vm_hist) >= 2:
+            return 2.0 * self._vm_hist[-1] - self._vm_hist[-2]
+        return host.v
+
+    def step(self, port, host, h):
+        t, s_k = host.t, host.s
+        vp = self._v_pred(host)
+        state = port.save()
+        try:
+            F1 = port.step(t, h, s_k, vp)
+            n = 1
+            if self.jacobian == "fmu":
+                K, C = port.jacobian()
+            else:
+                K, C = 0.0, _fd_jacobian(port, state, t, h, s_k, vp, F1)
+                n += 1
+            lin = linearised_force(F1, K, C, s_k, vp, h)
+            self.last_linear = lin
+            a, c = lin.affine_in_v_mean(s_k)
+            vm = host.solve_step(h, self.F, a, c, extra_impulse=self._carry)
+            port.restore(state)
+            F = port.step(t, h, s_k, vm)  # s_k + h vm = the host's s_{k+1}
+            n += 1
+        finally:
+            port.free(state)
+        self._carry = 0.5 * h * (lin.at_mean_velocity(s_k, vm) - F) if self.defect else 0.0
+        host.advance(h, vm)
+        self._vm_hist = (self._vm_hist + [vm])[-2:]
+        self.F = F
+        return StepResult(F, n)
+
+
+class Fd3(Stabilised):
+    """The issue's baseline: trapezoidal host, dF/dv from a rolled-back finite difference,
+    the FMU step redone with the consistent mean velocity: three FMU steps per host step
+    (no defect carry, predictor v_k, as measured there)."""
+    name = "fd3"
+
+    def __init__(self):
+        super().__init__(jacobian="fd", predictor="v", defect=False)
+        self.name = "fd3"
+
+
+class Iterated(Coupling):
+    """The reference: the host's trapezoidal step with the FMU's exact force F(t+h; s_k,
+    v_mean), solved by rollback iteration on v_mean: Newton with the FMU's C when it has the
+    Jacobian outputs, else secant (first slope by a rolled-back finite difference).
+    Converged when the stroke change of an iteration is below ``stroke_tol`` (m)."""
+    name = "iterated"
+
+    def __init__(self, stroke_tol: float = 1e-13, max_iter: int = 30,
+                 use_fmu_jacobian: bool = True):
+        super().__init__()
+        self.stroke_tol, self.max_iter = stroke_tol, max_iter
+        self.use_fmu_jacobian = use_fmu_jacobian
+        self.max_iterations_seen = 0
+        self.unconverged = 0
+
+    def step(self, port, host, h):
+        t, s_k = host.t, host.s
+        jac = self.use_fmu_jacobian and port.has_jacobian()
+        state = port.save()
+        n = 0
+        try:
+            vm = host.v
+            F = port.step(t, h, s_k, vm)
+            n += 1
+            if jac:
+                C = port.jacobian()[1]
+            else:
+                C = _fd_jacobian(port, state, t, h, s_k, vm, F)
+                n += 1
+            converged = False
+            for it in range(self.max_iter):
+                # Newton/secant: the host's step with F ~ F + C (v - vm)
+                vm_new = host.solve_step(h, self.F, F - C * vm, C)
+                if abs(vm_new - vm) * h <= self.stroke_tol:
+                    converged = True
+                    if vm_new == vm:
+                        break
+                port.restore(state)
+                F_new = port.step(t, h, s_k, vm_new)
+                n += 1
+                if jac:
+                    C = port.jacobian()[1]
+                elif vm_new != vm:
+                    C_sec = (F_new - F) / (vm_new - vm)
+                    if math.isfinite(C_sec) and C_sec > 0.0:
+                        C = C_sec
+                vm, F = vm_new, F_new
+                if converged:
+                    break
+            if not converged:
+                self.unconverged += 1
+        finally:
+            port.free(state)
+        self.max_iterations_seen = max(self.max_iterations_seen, n)
+        host.advance(h, vm)
+        self.F = F
+        return StepResult(F, n, n)
+
+
+COUPLINGS: dict[str, Callable[[], Coupling]] = {
+    "explicit": Explicit,
+    "fd3": Fd3,
+    "stabilised": Stabilised,
+    "stabilised-fd": lambda: Stabilised(jacobian="fd"),
+    "iterated": Iterated,
+}
+
+
+def make_coupling(name: str) -> Coupling:
+    """A fresh coupling by name: explicit, fd3, stabilised, stabilised-fd, iterated."""
+    return COUPLINGS[name]()
+
+
+# --------------------------------------------------------------------------------------------
+# Static equilibrium
+# --------------------------------------------------------------------------------------------
+
+def static_equilibrium(fmu_path: str | None, host: MassChainLoad,
+                       start_values: dict | None = None, tol: float = 1e-12,
+                       tolerance: float | None = None) -> tuple[float, float]:
+    """(s_eq, F_eq): the stroke where the chain's force equals the tensioner's at rest (v = 0,
+    as initialised: chamber at supply pressure), by secant iteration on a fresh FMU instance
+    each time (the FMU's initial state depends on s0). The load is not included (zero at t=0)."""
+
+    def force_at(s: float) -> float:
+        port = FmuPort(fmu_path, start_values, tolerance=tolerance, instance_name="equilibrium")
+        try:
+            port.start(0.0, s, 0.0)
+            return port.get("plunger.F")[0]
+        finally:
+            port.terminate()
+
+    s0, s1 = 0.0, host.preload / host.k_chain * 0.5
+    r0 = host.at_rest_residual(s0, force_at(s0))
+    r1 = host.at_rest_residual(s1, force_at(s1))
+    for _ in range(30):
+        s2 = s1 - r1 * (s1 - s0) / (r1 - r0)
+        s0, r0 = s1, r1
+        s1 = s2
+        F1 = force_at(s1)
+        r1 = host.at_rest_residual(s1, F1)
+        if abs(s1 - s0) < tol:
+            return s1, F1
+    raise RuntimeError("static equilibrium: no convergence")

@@ -1,0 +1,77 @@
+"""The tensioner FMU as an Exudyn force element: coupling.FmuPort (FMPy's FMU2Slave, one
+fmi2DoStep per communication step) and the two couplings of coupling.py turned into the
+parameters of one Exudyn spring along the plunger axis, F = offset + stiffness (s - s_ref):
+
+explicit    FMU step with the arm's (s_k, v_k) from the pre-step function, its force F(t+h)
+            held over the Exudyn step (stiffness 0, offset F).
+stabilised  save the FMU state; predictor step with (s_k, v_k) and the FMU's interface
+            Jacobian C = dF/dv (plunger.dF_dv; a rolled-back finite difference when the FMU
+            has no Jacobian outputs: then the mode is reported as 'stabilised-fd');
+            coupling.LinearisedForce.spring_damper gives (C/h, s_ref, offset), so Exudyn's
+            implicit step sees the FMU's force as a function of its own end stroke; in the
+            post-step function the FMU step is redone from the saved state with the step's
+            consistent mean velocity (s_{k+1} - s_k)/h, so the FMU's stroke at t+h is the
+            arm's.
+"""
+from __future__ import annotations
+
+import coupling
+
+
+class TensionerLink:
+    def __init__(self, fmu_path=None, mode="stabilised", start_values=None, tolerance=None):
+        if mode not in ("explicit", "stabilised"):
+            raise ValueError(f"coupling must be explicit or stabilised, not {mode!r}")
+        self.port = coupling.FmuPort(fmu_path, start_values=start_values, tolerance=tolerance)
+        self.mode = mode
+        self.jacobian = "fmu" if self.port.has_jacobian() else "fd"
+        self.name = mode if mode == "explicit" or self.jacobian == "fmu" else "stabilised-fd"
+        self.F = float("nan")
+        self._state = None
+        self.clamped = 0
+
+    def start(self, t0, s0, v0):
+        self.port.start(t0, s0, v0)
+        self.F = self.port.get("plunger.F")[0]
+
+    def rest_force(self):
+        return self.port.get("plunger.F")[0]
+
+    def begin_step(self, t, h, s, v):
+        """(stiffness N/m, s_ref m, offset N) of the force over the step [t, t+h]."""
+        if self.mode == "explicit":
+            self.F = self.port.step(t, h, s, v)
+            return 0.0, 0.0, self.F
+        self._t, self._h, self._s = t, h, s
+        st = self.port.save()
+        self._state = st
+        F1 = self.port.step(t, h, s, v)
+        if self.jacobian == "fmu":
+            K, C = self.port.jacobian()
+        else:
+            K, C = 0.0, coupling._fd_jacobian(self.port, st, t, h, s, v, F1)
+        if not C > 0.0:          # a negative slope (check-valve events) would be fed to the
+            self.clamped += 1    # implicit step as a negative stiffness: hold the force instead
+            C = 0.0
+        lin = coupling.linearised_force(F1, K, C, s, v, h)
+        self.last_linear = lin
+        return lin.spring_damper(s)
+
+    def end_step(self, s_next, v_next):
+        if self.mode == "explicit" or self._state is None:
+            return
+        vm = (s_next - self._s) / self._h
+        try:
+            self.port.restore(self._state)
+            self.F = self.port.step(self._t, self._h, self._s, vm)
+        finally:
+            self.port.free(self._state)
+            self._state = None
+
+    def outputs(self):
+        """(chamber.p, checkValve.x) after the last step."""
+        p, x = self.port.get("chamber.p", "checkValve.x")
+        return p, x
+
+    def terminate(self):
+        self.port.terminate()

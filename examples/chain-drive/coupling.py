@@ -174,6 +174,10 @@ class FmuPort:
         self._c = self.fmu.component
         self._setReal, self._getReal = fn["fmi2SetReal"], fn["fmi2GetReal"]
         self._doStep = fn["fmi2DoStep"]
+        self._setDer = fn["fmi2SetRealInputDerivatives"]
+        self._acc_vr = (ctypes.c_uint * 1)(self._vr["plunger.v"])
+        self._acc_order = (ctypes.c_int * 1)(1)
+        self._acc_val = (ctypes.c_double * 1)()
         self._in_vr = (ctypes.c_uint * 2)(self._vr["plunger.s"], self._vr["plunger.v"])
         self._in_val = (ctypes.c_double * 2)()
         self._F_vr = (ctypes.c_uint * 1)(self._vr["plunger.F"])
@@ -210,8 +214,11 @@ class FmuPort:
         self.t = t0
 
     # -- stepping -----------------------------------------------------------------------------
-    def step(self, t: float, h: float, s: float, v: float) -> float:
-        """Set plunger.s/plunger.v, fmi2DoStep(t, h); return plunger.F at t+h."""
+    def step(self, t: float, h: float, s: float, v: float, a: float | None = None) -> float:
+        """Set plunger.s/plunger.v, fmi2DoStep(t, h); return plunger.F at t+h.
+
+        With ``a`` (m/s^2) also d(plunger.v)/dt by fmi2SetRealInputDerivatives: the FMU's
+        stroke over the step is then s + v tau + a tau^2/2 (for this one step)."""
         self._in_val[0] = s
         self._in_val[1] = v
         tic = time.perf_counter()
@@ -219,6 +226,13 @@ class FmuPort:
         if st > 1:
             self.fmu_seconds += time.perf_counter() - tic
             raise FmuStepError("fmi2SetReal", st, t, h, s, v, self.messages)
+        if a is not None:
+            self._acc_val[0] = a
+            st = self._setDer(self._c, self._acc_vr, 1, self._acc_order, self._acc_val)
+            if st > 1:
+                self.fmu_seconds += time.perf_counter() - tic
+                raise FmuStepError("fmi2SetRealInputDerivatives", st, t, h, s, v,
+                                   self.messages)
         st = self._doStep(self._c, t, h, 1)
         self.steps += 1
         if st > 1:
@@ -482,17 +496,20 @@ class Stabilised(Coupling):
 
     ``jacobian='fmu'`` uses the FMU's outputs (raises when absent); ``'fd'`` a rolled-back
     finite difference (development fallback, three FMU steps: that is :class:`Fd3`).
-    ``predictor``: 'v' (v_pred = v_k) or 'extrapolate' (v_pred = 2 v_mean,k-1 - v_mean,k-2,
-    clamped to the previous step's range). ``defect``: carry the impulse the linearisation
+    ``predictor``: 'vmean' (v_pred = the previous step's v_mean: smooth, the trapezoidal
+    host's own v_k rings at large steps), 'v' (v_pred = v_k) or 'extrapolate' (v_pred =
+    2 v_mean,k-1 - v_mean,k-2). ``defect``: carry the impulse the linearisation
     missed, h/2 (F_corrector - F_linear), into the next step (momentum consistent).
     """
     name = "stabilised"
 
-    def __init__(self, jacobian: str = "fmu", predictor: str = "v", defect: bool = True):
+    def __init__(self, jacobian: str = "fmu", predictor: str = "vmean", defect: bool = True,
+                 path: str = "linear"):
         super().__init__()
-        if jacobian not in ("fmu", "fd"):
-            raise ValueError(jacobian)
+        if jacobian not in ("fmu", "fd") or path not in ("linear", "quadratic"):
+            raise ValueError((jacobian, path))
         self.jacobian, self.predictor, self.defect = jacobian, predictor, defect
+        self.path = path
         if jacobian == "fd":
             self.name = "stabilised-fd"
         self._vm_hist: list[float] = []
@@ -507,14 +524,19 @@ class Stabilised(Coupling):
     def _v_pred(self, host: MassChainLoad) -> float:
         if self.predictor == "extrapolate" and len(self._vm_hist) >= 2:
             return 2.0 * self._vm_hist[-1] - self._vm_hist[-2]
+        if self.predictor == "vmean" and self._vm_hist:
+            return self._vm_hist[-1]
         return host.v
 
     def step(self, port, host, h):
         t, s_k = host.t, host.s
         vp = self._v_pred(host)
+        quad = self.path == "quadratic"
+        v_k = host.v
         state = port.save()
         try:
-            F1 = port.step(t, h, s_k, vp)
+            F1 = port.step(t, h, s_k, v_k, 2.0 * (vp - v_k) / h) if quad else \
+                port.step(t, h, s_k, vp)
             n = 1
             if self.jacobian == "fmu":
                 K, C = port.jacobian()
@@ -526,7 +548,9 @@ class Stabilised(Coupling):
             a, c = lin.affine_in_v_mean(s_k)
             vm = host.solve_step(h, self.F, a, c, extra_impulse=self._carry)
             port.restore(state)
-            F = port.step(t, h, s_k, vm)  # s_k + h vm = the host's s_{k+1}
+            # s_k + h vm = the host's s_{k+1}; quadratic: also the host's v_{k+1} at t+h
+            F = port.step(t, h, s_k, v_k, 2.0 * (vm - v_k) / h) if quad else \
+                port.step(t, h, s_k, vm)
             n += 1
         finally:
             port.free(state)
@@ -556,8 +580,9 @@ class Iterated(Coupling):
     name = "iterated"
 
     def __init__(self, stroke_tol: float = 1e-13, max_iter: int = 30,
-                 use_fmu_jacobian: bool = True):
+                 use_fmu_jacobian: bool = True, path: str = "linear"):
         super().__init__()
+        self.path = path
         self.stroke_tol, self.max_iter = stroke_tol, max_iter
         self.use_fmu_jacobian = use_fmu_jacobian
         self.max_iterations_seen = 0
@@ -566,16 +591,25 @@ class Iterated(Coupling):
     def step(self, port, host, h):
         t, s_k = host.t, host.s
         jac = self.use_fmu_jacobian and port.has_jacobian()
+        v_k = host.v
+        if self.path == "quadratic":
+            def fstep(vm: float) -> float:
+                return port.step(t, h, s_k, v_k, 2.0 * (vm - v_k) / h)
+        else:
+            def fstep(vm: float) -> float:
+                return port.step(t, h, s_k, vm)
         state = port.save()
         n = 0
         try:
             vm = host.v
-            F = port.step(t, h, s_k, vm)
+            F = fstep(vm)
             n += 1
             if jac:
                 C = port.jacobian()[1]
             else:
-                C = _fd_jacobian(port, state, t, h, s_k, vm, F)
+                dv = 1e-6 * max(abs(vm), 1.0)
+                port.restore(state)
+                C = (fstep(vm + dv) - F) / dv
                 n += 1
             converged = False
             for it in range(self.max_iter):
@@ -586,7 +620,7 @@ class Iterated(Coupling):
                     if vm_new == vm:
                         break
                 port.restore(state)
-                F_new = port.step(t, h, s_k, vm_new)
+                F_new = fstep(vm_new)
                 n += 1
                 if jac:
                     C = port.jacobian()[1]
@@ -613,6 +647,11 @@ COUPLINGS: dict[str, Callable[[], Coupling]] = {
     "stabilised": Stabilised,
     "stabilised-fd": lambda: Stabilised(jacobian="fd"),
     "iterated": Iterated,
+    "iterated-quadratic": lambda: Iterated(path="quadratic"),
+    "stabilised-fd-quadratic": lambda: Stabilised(jacobian="fd", path="quadratic"),
+    "stabilised-quadratic": lambda: Stabilised(path="quadratic"),
+    "stabilised-fd-v": lambda: Stabilised(jacobian="fd", predictor="v"),
+    "stabilised-fd-nodefect": lambda: Stabilised(jacobian="fd", defect=False),
 }
 
 

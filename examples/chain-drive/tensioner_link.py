@@ -19,7 +19,12 @@ import coupling
 
 
 class TensionerLink:
-    def __init__(self, fmu_path=None, mode="stabilised", start_values=None, tolerance=None):
+    def __init__(self, fmu_path=None, mode="stabilised", start_values=None, tolerance=None,
+                 rollback=False):
+        """rollback: save the FMU state at every step so that a step the host repeats
+        (Exudyn's adaptive step after a failed Newton) starts from the same FMU state."""
+        self.rollback = rollback
+        self.repeated = 0
         if mode not in ("explicit", "stabilised"):
             raise ValueError(f"coupling must be explicit or stabilised, not {mode!r}")
         self.port = coupling.FmuPort(fmu_path, start_values=start_values, tolerance=tolerance)
@@ -39,12 +44,19 @@ class TensionerLink:
 
     def begin_step(self, t, h, s, v):
         """(stiffness N/m, s_ref m, offset N) of the force over the step [t, t+h]."""
+        if self._state is not None:
+            # the host repeats a step (adaptive step size after a failed Newton): roll back
+            self.port.restore(self._state)
+            self.port.free(self._state)
+            self._state = None
+            self.repeated += 1
+        self._t, self._h, self._s = t, h, s
+        if self.rollback or self.mode == "stabilised":
+            self._state = self.port.save()
+        st = self._state
         if self.mode == "explicit":
             self.F = self.port.step(t, h, s, v)
             return 0.0, 0.0, self.F
-        self._t, self._h, self._s = t, h, s
-        st = self.port.save()
-        self._state = st
         F1 = self.port.step(t, h, s, v)
         if self.jacobian == "fmu":
             K, C = self.port.jacobian()
@@ -58,7 +70,11 @@ class TensionerLink:
         return lin.spring_damper(s)
 
     def end_step(self, s_next, v_next):
-        if self.mode == "explicit" or self._state is None:
+        if self._state is None:
+            return
+        if self.mode == "explicit":
+            self.port.free(self._state)
+            self._state = None
             return
         vm = (s_next - self._s) / self._h
         try:

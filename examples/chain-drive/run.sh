@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The chain-drive example: the hydraulic tensioner FMU in a running four-cylinder DOHC timing
+# drive on Exudyn.
+#
+#   examples/chain-drive/run.sh --short   the CI case: pytest tests/test_drive.py (static
+#                                         equilibrium, chain speed, power balance, step
+#                                         convergence, a few ms of the detailed drive), then
+#                                         the fast drive at 3000 rpm
+#   examples/chain-drive/run.sh           the long run: fast drive 1000-6000 rpm (parallel
+#                                         jobs, progress bar), detailed drive at two speeds
+#
+# Prints the folder it wrote (it holds summary.json). env: HYDRAULIC_TENSIONER_FMU (default
+# target/fmu/HydraulicTensioner.fmu, built with cargo when missing), CHAIN_DRIVE_OUT (the
+# output folder, default target/chain-drive/<short|long>-<date>), CHAIN_DRIVE_JOBS (2).
+set -euo pipefail
+HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+ROOT=$(cd "$HERE/../.." && pwd)
+mode=long
+[[ ${1:-} == --short ]] && mode=short
+
+export HYDRAULIC_TENSIONER_FMU=${HYDRAULIC_TENSIONER_FMU:-$ROOT/target/fmu/HydraulicTensioner.fmu}
+if [[ ! -f $HYDRAULIC_TENSIONER_FMU ]]; then
+    echo "chain-drive: $HYDRAULIC_TENSIONER_FMU missing: cargo run --release -p fmu-pack" >&2
+    (cd "$ROOT" && cargo run --release --quiet -p fmu-pack) >&2
+fi
+PY=$("$HERE/setup_venv.sh")
+OUT=${CHAIN_DRIVE_OUT:-$ROOT/target/chain-drive/$mode-$(date +%Y%m%d-%H%M%S)}
+mkdir -p "$OUT"
+JOBS=${CHAIN_DRIVE_JOBS:-2}
+# Run outside the installed package: exudyn's `types` subpackage shadows the standard
+# library's when exudyn's folder is the working directory.
+cd "$HERE"
+if [[ $mode == short ]]; then
+    "$PY" -m pytest -q -p no:cacheprovider tests/test_drive.py >&2
+    "$PY" drive_job.py --level fast --rpm 3000 --settle-revs 2 --revs 1 --out "$OUT" >/dev/null
+    "$PY" bench.py --short --out "$OUT/bench.json" >&2
+else
+    "$PY" sweep.py --out "$OUT/fast-sweep" --rpm 1000,2000,3000,4000,5000,6000 --jobs "$JOBS" \
+        --progress >/dev/null
+    "$PY" sweep.py --out "$OUT/detailed" --level detailed --rpm 1000,3000 --jobs "$JOBS" \
+        --progress --settle-revs 1 --revs 1 >/dev/null
+    "$PY" compare.py --fast "$OUT/fast-sweep/fast-3000rpm" --detailed "$OUT/detailed/detailed-3000rpm" \
+        --out "$OUT/compare" >/dev/null
+    "$PY" bench.py --out "$OUT/bench.json" >&2
+    "$PY" - "$OUT" <<'PYEOF'
+import json, sys, os
+out = sys.argv[1]
+f = json.load(open(os.path.join(out, "fast-sweep", "summary.json")))
+d = json.load(open(os.path.join(out, "detailed", "summary.json")))
+s = dict(peak_slack_tension_N=f["peak_slack_tension_N"], peak_tensioner_force_N=f["peak_tensioner_force_N"],
+         real_time_factor=f["real_time_factor"], real_time_factor_means=f["real_time_factor_means"] + " (fast drive)",
+         fmu_time_share=f["fmu_time_share"], fast=f, detailed=d)
+json.dump(s, open(os.path.join(out, "summary.json"), "w"), indent=1)
+PYEOF
+fi
+echo "$OUT"

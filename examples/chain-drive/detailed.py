@@ -436,11 +436,9 @@ class DetailedDrive:
         # step, no repeated iteration (the area-based contact force is continuous in the gap)
         ss.timeIntegration.discontinuous.maxIterations = 1
         ss.timeIntegration.discontinuous.ignoreMaxIterations = True
-        ss.solutionSettings.writeSolutionToFile = False
-        ss.solutionSettings.sensorsWritePeriod = 1e9
-        ss.linearSolverType = exu.LinearSolverType.EigenSparse
-        ss.displayComputationTime = False
-        ss.displayStatistics = False
+        ss.solution.file.write = False
+        ss.solution.sensors.writePeriod = 1e9
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         t0 = time.perf_counter()
         exu.SolveDynamic(self.mbs, ss, storeSolver=False)
         self.wall = time.perf_counter() - t0

@@ -51,7 +51,10 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     drive = drive or Drive()
     drive.loads.rpm = rpm
     eq = installed(drive, fmu)
-    link = TensionerLink(fmu, mode=coupling, start_values=drive.tensioner.start_values)
+    # the detailed drive takes adaptive steps (a step is repeated smaller when a contact
+    # switches inside Newton): the FMU is then rolled back to the step's start
+    link = TensionerLink(fmu, mode=coupling, start_values=drive.tensioner.start_values,
+                         rollback=True)
     period = 60.0 / rpm if rpm > 0 else 0.02
     if t_end is None:
         t_end = (settle_revs + revs) * period
@@ -95,8 +98,9 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         wall_s=wall, build_s=build_s, steps=int(round(t_end / h)),
         fmu_seconds=link.port.fmu_seconds, fmu_steps=link.port.steps,
         fmu_time_share=link.port.fmu_seconds / wall,
+        repeated_steps=link.repeated, clamped_jacobians=link.clamped,
     )
-    if level == "fast":
+    if level == "fast" and rpm > 0:
         summary["power_balance"] = results.power_balance(tab, drive, m)
     g = Geometry(drive)
     Jarm = g.arm_inertia + drive.arm.mass * float(np.sum((g.com0 - g.pivot) ** 2))

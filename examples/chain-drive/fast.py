@@ -175,11 +175,12 @@ class FastDrive:
 
     # ---------------------------------------------------------------- coupling
     def _prestep(self, mbs, t_end):
-        h = self.h
-        t = t_end - h
+        t = self.t_done                 # the step is [t_done, t_end] (repeated smaller when
+        h = t_end - t                   # Newton fails at a span going slack)
         s, v = self.plunger_state()
-        if self.nstep % self.record_every == 0:
+        if self.nstep % self.record_every == 0 and t > self.t_rec:
             self._record(t, s, v)          # the state at t, the FMU's force at t
+            self.t_rec = t
         k, s_ref, F_off = self.link.begin_step(t, h, s, v)
         mbs.SetObjectParameter(self.spring, "stiffness", k)
         mbs.SetObjectParameter(self.spring, "referenceLength", self.D + s_ref)
@@ -190,6 +191,7 @@ class FastDrive:
     def _poststep(self, mbs, t_end):
         s, v = self.plunger_state()
         self.link.end_step(s, v)
+        self.t_done = t_end
         return True
 
     def _record(self, t, s, v):
@@ -217,6 +219,7 @@ class FastDrive:
 
     def run(self, t_end, h, progress=None):
         self.h = h
+        self.t_done, self.t_rec = 0.0, -1.0
         self.nstep = 0
         s, v = self.plunger_state()
         self.link.start(0.0, s, v)
@@ -225,15 +228,15 @@ class FastDrive:
         ss.timeIntegration.numberOfSteps = n
         ss.timeIntegration.endTime = n * h
         ss.timeIntegration.verboseMode = 0
-        ss.timeIntegration.adaptiveStep = False
+        # a step whose Newton fails (a span going slack inside it) is repeated with half the
+        # step; TensionerLink rolls the FMU back to the step's start
+        ss.timeIntegration.adaptiveStep = True
+        ss.timeIntegration.minimumStepSize = h / 64
         ss.timeIntegration.generalizedAlpha.spectralRadius = 0.9
         ss.timeIntegration.newton.useModifiedNewton = True
-        ss.timeIntegration.newton.relativeTolerance = 1e-9
-        ss.solutionSettings.writeSolutionToFile = False
-        ss.solutionSettings.sensorsWritePeriod = 1e9
-        ss.linearSolverType = exu.LinearSolverType.EXUdense
-        ss.displayComputationTime = False
-        ss.displayStatistics = False
+        ss.solution.file.write = False
+        ss.solution.sensors.writePeriod = 1e9
+        ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
         if progress:
             self._progress = progress
         t0 = time.perf_counter()

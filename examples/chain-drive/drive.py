@@ -145,10 +145,12 @@ def tangent(ci, ri, cj, rj):
     direction, length)."""
     D = np.asarray(cj, float) - np.asarray(ci, float)
     d = math.hypot(D[0], D[1])
-    tau = math.atan2(D[1], D[0]) - math.asin((rj - ri) / d)
+    # clamped: when the circles overlap (the shoe's circle reaching a sprocket's at an arm
+    # rotation far beyond the installed one) the run goes on with a zero-length run
+    tau = math.atan2(D[1], D[0]) - math.asin(max(-1.0, min(1.0, (rj - ri) / d)))
     t = np.array([math.cos(tau), math.sin(tau)])
     nl = np.array([-t[1], t[0]])
-    return ci - ri * nl, cj - rj * nl, t, math.sqrt(d * d - (rj - ri) ** 2)
+    return ci - ri * nl, cj - rj * nl, t, math.sqrt(max(0.0, d * d - (rj - ri) ** 2))
 
 
 def arc(c, r, p_in, p_out):

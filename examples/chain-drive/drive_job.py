@@ -99,6 +99,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         fmu_seconds=link.port.fmu_seconds, fmu_steps=link.port.steps,
         fmu_time_share=link.port.fmu_seconds / wall,
         repeated_steps=link.repeated, clamped_jacobians=link.clamped,
+        substepped_fmu_steps=link.substepped,
     )
     if level == "fast" and rpm > 0:
         summary["power_balance"] = results.power_balance(tab, drive, m)

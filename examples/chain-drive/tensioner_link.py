@@ -34,6 +34,23 @@ class TensionerLink:
         self.F = float("nan")
         self._state = None
         self.clamped = 0
+        self.substepped = 0
+
+    def _step(self, t, h, s, v, state):
+        """One communication step; when the FMU fails it (its integrator's step budget, e.g.
+        a check-valve event storm), the step is redone from `state` as 10 sub-steps with the
+        same held inputs s + v tau (the FMU takes variable communication steps)."""
+        try:
+            return self.port.step(t, h, s, v)
+        except coupling.FmuStepError:
+            if state is None:
+                raise
+            self.substepped += 1
+            self.port.restore(state)
+            n = 10
+            for i in range(n):
+                F = self.port.step(t + i * h / n, h / n, s + v * i * h / n, v)
+            return F
 
     def start(self, t0, s0, v0):
         self.port.start(t0, s0, v0)
@@ -55,13 +72,16 @@ class TensionerLink:
             self._state = self.port.save()
         st = self._state
         if self.mode == "explicit":
-            self.F = self.port.step(t, h, s, v)
+            self.F = self._step(t, h, s, v, st)
             return 0.0, 0.0, self.F
-        F1 = self.port.step(t, h, s, v)
+        F1 = self._step(t, h, s, v, st)
         if self.jacobian == "fmu":
             K, C = self.port.jacobian()
         else:
-            K, C = 0.0, coupling._fd_jacobian(self.port, st, t, h, s, v, F1)
+            try:
+                K, C = 0.0, coupling._fd_jacobian(self.port, st, t, h, s, v, F1)
+            except coupling.FmuStepError:
+                K, C = 0.0, 0.0
         if not C > 0.0:          # a negative slope (check-valve events) would be fed to the
             self.clamped += 1    # implicit step as a negative stiffness: hold the force instead
             C = 0.0
@@ -79,7 +99,7 @@ class TensionerLink:
         vm = (s_next - self._s) / self._h
         try:
             self.port.restore(self._state)
-            self.F = self.port.step(self._t, self._h, self._s, vm)
+            self.F = self._step(self._t, self._h, self._s, vm, self._state)
         finally:
             self.port.free(self._state)
             self._state = None

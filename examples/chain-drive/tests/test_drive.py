@@ -50,11 +50,13 @@ def test_static_equilibrium():
     # Eq. (21) with the installed geometry is the same balance
     from drive import eq21_plunger_force
     assert eq21_plunger_force(eq["T0"], lev["theta"], lev["Lt"], lev["L"]) == pytest.approx(f_rest, rel=1e-9)
-    # held still for 20 ms (crank at rest, no cam torques): the arm stays within 2 um of
-    # stroke; the tensions within 10 % of the preload (the FMU's check valve cycles at rest)
+    # held still for 20 ms (crank at rest, no cam torques): the arm stays within 20 um of
+    # stroke and the tensions within 10 % of the preload. Not closer: at rest the chamber
+    # leaks, the pressure sags and the check valve cycles (docs/physics.md, "At rest the ball
+    # does not settle"): measured 8 um of creep and back
     s, tab, m = drive_job.run_job("fast", 0.0, None, "stabilised", 1e-5, t_end=0.02,
                                   crank_still=True, quiet=True)
-    assert np.max(np.abs(tab["stroke"])) < 2e-6
+    assert np.max(np.abs(tab["stroke"])) < 2e-5
     for span in ("tight", "top", "slack"):
         T = tab[span + "_tension"]
         assert np.all(np.abs(T - eq["T0"]) < 0.1 * eq["T0"]), span

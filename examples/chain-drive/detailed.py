@@ -440,7 +440,11 @@ class DetailedDrive:
         ss.solution.sensors.writePeriod = 1e9
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         t0 = time.perf_counter()
-        exu.SolveDynamic(self.mbs, ss, storeSolver=False)
+        self.error = None
+        try:
+            exu.SolveDynamic(self.mbs, ss, storeSolver=False)
+        except Exception as exc:   # keep what was recorded; the job reports the failure
+            self.error = f"{type(exc).__name__} at t = {self.t_done:.6g} s: {str(exc)[-600:]}"
         self.wall = time.perf_counter() - t0
         s, v = self.plunger_state()
         self._record(n * h, s, v)

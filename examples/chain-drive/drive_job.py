@@ -69,6 +69,9 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     rows = model.run(t_end, h, progress=progress)
     wall = model.wall
     tab = results.table(rows, model.COLUMNS)
+    solver_error = getattr(model, "error", None)
+    if solver_error:
+        t_end = float(tab["t"][-1])          # what was simulated
     if rpm > 0 and t_end >= (settle_revs + revs) * period * 0.999:
         mask = results.window(tab, settle_revs, settle_revs + revs)
         window = f"crank revolutions {settle_revs:g} to {settle_revs + revs:g}"
@@ -99,7 +102,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         fmu_seconds=link.port.fmu_seconds, fmu_steps=link.port.steps,
         fmu_time_share=link.port.fmu_seconds / wall,
         repeated_steps=link.repeated, clamped_jacobians=link.clamped,
-        substepped_fmu_steps=link.substepped,
+        substepped_fmu_steps=link.substepped, solver_error=solver_error,
     )
     if level == "fast" and rpm > 0:
         summary["power_balance"] = results.power_balance(tab, drive, m)

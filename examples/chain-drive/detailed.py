@@ -429,12 +429,13 @@ class DetailedDrive:
         # a smaller one; the FMU is rolled back to the step's start (TensionerLink)
         ss.timeIntegration.adaptiveStep = True
         ss.timeIntegration.minimumStepSize = h / 64
-        ss.timeIntegration.generalizedAlpha.spectralRadius = 0.7
+        ss.timeIntegration.generalizedAlpha.spectralRadius = float(os.environ.get("CHAIN_DRIVE_RHO", "0.7"))
+        ss.timeIntegration.adaptiveStepRecoveryIterations = int(os.environ.get("CHAIN_DRIVE_RECOVERY_IT", "7"))
         ss.timeIntegration.verboseMode = int(os.environ.get("CHAIN_DRIVE_VERBOSE", "0"))
         ss.timeIntegration.newton.useModifiedNewton = True
         # the contacts' active sets (gaps per segment) are updated after Newton: one update per
         # step, no repeated iteration (the area-based contact force is continuous in the gap)
-        ss.timeIntegration.discontinuous.maxIterations = 1
+        ss.timeIntegration.discontinuous.maxIterations = int(os.environ.get("CHAIN_DRIVE_DISC_IT", "1"))
         ss.timeIntegration.discontinuous.ignoreMaxIterations = True
         ss.solution.file.write = False
         ss.solution.sensors.writePeriod = 1e9

@@ -246,6 +246,33 @@ class Geometry:
         return dict(resultant_per_N=Fc, theta=theta, Lt=Lt, L=L, m_chain=m_chain,
                     m_plunger=m_plunger, S=sp["S"])
 
+    def shoe_face_position(self, p, phi):
+        """Where point p lies on the shoe's running face at arm rotation phi: its angle about
+        the shoe's centre from the face's middle, in units of the face's half angle (|x| <= 1:
+        on the face)."""
+        S = self.on_arm(self.shoe_c0, phi)
+        mid = rot(self.n_s, phi)
+        r = np.asarray(p) - S
+        half = self.d.arm.shoe_half_length / self.d.arm.shoe_radius
+        return math.atan2(r[0] * mid[1] - r[1] * mid[0], float(r @ mid)) / half
+
+    def arm_range(self):
+        """The arm rotations (rad) over which the fast drive's path is valid: the slack span
+        arrives on and leaves the shoe within its running face (170 mm; the fast model's shoe
+        is a full circle, so beyond this the span would run over a face that is not there, and
+        a little further the shoe's circle reaches cam A's, where `tangent` clamps). Returns
+        (phi_min, phi_max) by bisection on the tangent points' face positions."""
+        def edge(f, lo, hi):        # f(lo) < 0 <= f(hi)
+            for _ in range(60):
+                m = 0.5 * (lo + hi)
+                lo, hi = (m, hi) if f(m) < 0 else (lo, m)
+            return 0.5 * (lo + hi)
+        q2 = lambda phi: self.shoe_face_position(self.slack_path(phi)["q2"], phi) - 1.0
+        q1 = lambda phi: -1.0 - self.shoe_face_position(self.slack_path(phi)["q1"], phi)
+        hi = edge(q2, 0.0, 0.2) if q2(0.2) >= 0 else 0.2
+        lo = -edge(lambda x: q1(-x), 0.0, 0.2) if q1(-0.2) >= 0 else -0.2
+        return lo, hi
+
     def stroke(self, phi):
         """Plunger stroke (into the housing) of the arm's contact point at rotation phi, along
         the fixed plunger axis."""

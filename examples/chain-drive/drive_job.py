@@ -103,7 +103,21 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         fmu_time_share=link.port.fmu_seconds / wall,
         repeated_steps=link.repeated, clamped_jacobians=link.clamped,
         substepped_fmu_steps=link.substepped, solver_error=solver_error,
+        plunger_stop=dict(stroke_mm=1e3 * link.stop_stroke, stiffness_N_m=link.stop_stiffness,
+                          steps_on_stop=link.stop_steps, max_depth_mm=1e3 * link.max_stop_depth),
     )
+    # the model's range: the slack span must run on and off the shoe within its face
+    g0 = Geometry(drive)
+    lo, hi = g0.arm_range()
+    arm = tab["arm_angle"]
+    ext = lambda phi: 1e3 * (g0.stroke(phi) - g0.stroke(eq["phi0"]))
+    summary["model_range"] = dict(
+        arm_angle_range_rad=[lo, hi], arm_angle_seen_rad=[float(arm.min()), float(arm.max())],
+        stroke_range_mm=[ext(hi), ext(lo)],
+        in_range=bool(arm.min() >= lo and arm.max() <= hi),
+        means="the slack span arrives on and leaves the shoe within its running face; outside, "
+              "the fast drive's full-circle shoe carries the chain where the real face has ended")
+    summary["in_model_range"] = summary["model_range"]["in_range"]
     if level == "fast" and rpm > 0:
         summary["power_balance"] = results.power_balance(tab, drive, m)
     g = Geometry(drive)

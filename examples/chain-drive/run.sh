@@ -31,13 +31,19 @@ JOBS=${CHAIN_DRIVE_JOBS:-2}
 # library's when exudyn's folder is the working directory.
 cd "$HERE"
 if [[ $mode == short ]]; then
-    "$PY" -m pytest -q -p no:cacheprovider tests/test_drive.py >&2
+    # the drive's physics and the coupling tests (tests/test_coupling.py)
+    "$PY" -m pytest -q -p no:cacheprovider tests/test_drive.py tests/test_coupling.py >&2
     "$PY" drive_job.py --level fast --rpm 3000 --settle-revs 2 --revs 1 --out "$OUT" >/dev/null
     "$PY" bench.py --short --out "$OUT/bench.json" >&2
 else
+    # fast drive 1000-6000 rpm, detailed drive at two speeds (1 settling + 1 recorded
+    # revolution each), fast vs detailed at 3000 rpm, the bench
+    DRPM=${CHAIN_DRIVE_DETAILED_RPM:-3000,4000}
+    echo "chain-drive: fast drive 1000-6000 rpm ($JOBS jobs in parallel)" >&2
     "$PY" sweep.py --out "$OUT/fast-sweep" --rpm 1000,2000,3000,4000,5000,6000 --jobs "$JOBS" \
         --progress >/dev/null
-    "$PY" sweep.py --out "$OUT/detailed" --level detailed --rpm 1000,3000 --jobs "$JOBS" \
+    echo "chain-drive: detailed drive at $DRPM rpm" >&2
+    "$PY" sweep.py --out "$OUT/detailed" --level detailed --rpm "$DRPM" --jobs "$JOBS" \
         --progress --settle-revs 1 --revs 1 >/dev/null
     "$PY" compare.py --fast "$OUT/fast-sweep/fast-3000rpm" --detailed "$OUT/detailed/detailed-3000rpm" \
         --out "$OUT/compare" >/dev/null
@@ -47,9 +53,24 @@ import json, sys, os
 out = sys.argv[1]
 f = json.load(open(os.path.join(out, "fast-sweep", "summary.json")))
 d = json.load(open(os.path.join(out, "detailed", "summary.json")))
+c = json.load(open(os.path.join(out, "compare", "compare.json")))
+b = json.load(open(os.path.join(out, "bench.json")))
+cols = ("rpm", "peak_slack_tension_N", "peak_tight_tension_N", "peak_tensioner_force_N",
+        "real_time_factor", "fmu_time_share", "in_model_range")
+def per_speed(level, s):
+    rows = []
+    for j in s["jobs"]:
+        js = json.load(open(os.path.join(out, s["folder"], f"{level}-{j['rpm']:g}rpm", "summary.json")))
+        rows.append(dict({k: js.get(k) for k in cols}, peak_chain_tension_N=js["peak_chain_tension_N"],
+                         solver_error=js.get("solver_error")))
+    return rows
+f["folder"], d["folder"] = "fast-sweep", "detailed"
 s = dict(peak_slack_tension_N=f["peak_slack_tension_N"], peak_tensioner_force_N=f["peak_tensioner_force_N"],
          real_time_factor=f["real_time_factor"], real_time_factor_means=f["real_time_factor_means"] + " (fast drive)",
-         fmu_time_share=f["fmu_time_share"], fast=f, detailed=d)
+         fmu_time_share=f["fmu_time_share"],
+         fast_against_speed=per_speed("fast", f), detailed_against_speed=per_speed("detailed", d),
+         fast_rpm_outside_model_range=f.get("rpm_outside_model_range"),
+         fast_vs_detailed_3000rpm=c, bench=b["cases"], fast=f, detailed=d)
 json.dump(s, open(os.path.join(out, "summary.json"), "w"), indent=1)
 PYEOF
 fi

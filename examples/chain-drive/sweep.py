@@ -45,6 +45,10 @@ def plot_peaks(path, rows):
     fb = rows[0]["force_boundary"]
     ax.axhline(fb["allowable_plunger_force_N"], color="k", ls="--", lw=0.8,
                label=f"Eq. (21) boundary for {fb['allowable_chain_tension_N']:.0f} N chain tension")
+    out = [r["rpm"] for r in rows if not r.get("in_model_range", True)]
+    for i, x in enumerate(out):
+        ax.axvspan(x - 250, x + 250, color="0.85", zorder=0,
+                   label="outside the model's range (span runs off the shoe's face)" if i == 0 else None)
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("force [N]")
     ax.grid(alpha=0.3)
@@ -79,7 +83,7 @@ def main(argv=None):
     rows.sort(key=lambda r: r["rpm"])
     keys = ["rpm", "peak_slack_tension_N", "peak_tight_tension_N", "peak_top_tension_N",
             "peak_tensioner_force_N", "mean_tensioner_force_N", "peak_chamber_pressure_MPa",
-            "real_time_factor", "fmu_time_share"]
+            "real_time_factor", "fmu_time_share", "in_model_range"]
     with open(os.path.join(a.out, "sweep.csv"), "w") as f:
         f.write(",".join(keys) + "\n")
         for r in rows:
@@ -91,7 +95,8 @@ def main(argv=None):
                 real_time_factor=max(r["real_time_factor"] for r in rows),
                 real_time_factor_means="the slowest job's wall s per simulated s (Exudyn solve with the FMU)",
                 fmu_time_share=sum(r["fmu_seconds"] for r in rows) / sum(r["wall_s"] for r in rows),
-                wall_s=time.perf_counter() - t0)
+                wall_s=time.perf_counter() - t0,
+                rpm_outside_model_range=[r["rpm"] for r in rows if not r.get("in_model_range", True)])
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summ, f, indent=1)
     print(a.out)

@@ -17,6 +17,10 @@ from __future__ import annotations
 
 import coupling
 
+JACOBIAN_SWITCH = "stepJacobian.enabled"
+STOP_FRACTION = 0.8        # the plunger's bottom stop, as a fraction of the chamber's empty stroke
+STOP_STIFFNESS = 1.0e7     # N/m
+
 
 class TensionerLink:
     def __init__(self, fmu_path=None, mode="stabilised", start_values=None, tolerance=None,
@@ -29,12 +33,34 @@ class TensionerLink:
             raise ValueError(f"coupling must be explicit or stabilised, not {mode!r}")
         self.port = coupling.FmuPort(fmu_path, start_values=start_values, tolerance=tolerance)
         self.mode = mode
-        self.jacobian = "fmu" if self.port.has_jacobian() else "fd"
+        # The FMU's step-Jacobian outputs read 0 unless the Boolean parameter
+        # stepJacobian.enabled is set before fmi2ExitInitializationMode (it about doubles a
+        # step's cost, so the FMU has it off by default): on for the stabilised coupling, which
+        # needs them, off for the explicit one. Without it the stabilised coupling saw C = 0 at
+        # every step (all steps 'clamped': the explicit coupling in disguise).
+        names = {v.name for v in self.port.model_description.modelVariables}
+        if JACOBIAN_SWITCH in names:
+            self.port.start_values.setdefault(JACOBIAN_SWITCH, mode == "stabilised")
+        self.jacobian = "fmu" if (self.port.has_jacobian()
+                                  and self.port.start_values.get(JACOBIAN_SWITCH, True)) else "fd"
         self.name = mode if mode == "explicit" or self.jacobian == "fmu" else "stabilised-fd"
         self.F = float("nan")
         self._state = None
         self.clamped = 0
         self.substepped = 0
+        # The plunger's bottom stop: the FMU's chamber is empty at plunger.s = chamber.V0 /
+        # (pi plunger.r^2) (5.0 mm at its start values) and it refuses a negative volume; a
+        # real tensioner's plunger bottoms on its housing before that. Stop at 80 % of that
+        # stroke (a dead volume of 1 mm of bore), as a one-sided spring of 1e7 N/m (the arm's
+        # PA66 compliance at the plunger dominates the steel-on-steel contact). Past it the
+        # FMU sees the plunger held on the stop.
+        par = {v.name: v.start for v in self.port.model_description.modelVariables}
+        par.update(self.port.start_values)
+        V0, r = float(par.get("chamber.V0", 3.927e-7)), float(par.get("plunger.r", 0.005))
+        self.stop_stroke = STOP_FRACTION * V0 / (3.141592653589793 * r * r)
+        self.stop_stiffness = STOP_STIFFNESS
+        self.stop_steps = 0
+        self.max_stop_depth = 0.0
 
     def _step(self, t, h, s, v, state):
         """One communication step; when the FMU fails it (its integrator's step budget, e.g.
@@ -60,7 +86,26 @@ class TensionerLink:
         return self.port.get("plunger.F")[0]
 
     def begin_step(self, t, h, s, v):
-        """(stiffness N/m, s_ref m, offset N) of the force over the step [t, t+h]."""
+        """(stiffness N/m, s_ref m, offset N) of the force over the step [t, t+h]: the FMU's
+        force and, beyond STOP_STROKE, the plunger's bottom stop (see `stop`)."""
+        s_stop = self.stop_stroke
+        sf, vf = s, v
+        if s >= s_stop:                      # on the stop: the plunger does not move further in
+            sf, vf = s_stop, min(v, 0.0)
+        elif s + v * h > s_stop:             # reaches it within the step
+            vf = (s_stop - s) / h
+        self._s_arm = s
+        k, s_ref, F_off = self._begin_fmu(t, h, sf, vf)
+        if s + v * h > s_stop or s > s_stop:
+            # one-sided stop spring k_stop (s_end - s_stop), switched for the whole step from
+            # its start and predicted end (one step of lag)
+            self.stop_steps += 1
+            self.max_stop_depth = max(self.max_stop_depth, s - s_stop)
+            F_off += self.stop_stiffness * (s_ref - s_stop)
+            k += self.stop_stiffness
+        return k, s_ref, F_off
+
+    def _begin_fmu(self, t, h, s, v):
         if self._state is not None:
             # the host repeats a step (adaptive step size after a failed Newton): roll back
             self.port.restore(self._state)
@@ -90,6 +135,7 @@ class TensionerLink:
         return lin.spring_damper(s)
 
     def end_step(self, s_next, v_next):
+        s_next = min(s_next, self.stop_stroke)
         if self._state is None:
             return
         if self.mode == "explicit":

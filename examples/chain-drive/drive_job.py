@@ -109,12 +109,13 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     # the model's range: the slack span must run on and off the shoe within its face
     g0 = Geometry(drive)
     lo, hi = g0.arm_range()
-    arm = tab["arm_angle"]
+    arm, arm_all = tab["arm_angle"][m], tab["arm_angle"]
     ext = lambda phi: 1e3 * (g0.stroke(phi) - g0.stroke(eq["phi0"]))
     summary["model_range"] = dict(
         arm_angle_range_rad=[lo, hi], arm_angle_seen_rad=[float(arm.min()), float(arm.max())],
         stroke_range_mm=[ext(hi), ext(lo)],
         in_range=bool(arm.min() >= lo and arm.max() <= hi),
+        in_range_while_settling=bool(arm_all.min() >= lo and arm_all.max() <= hi),
         means="the slack span arrives on and leaves the shoe within its running face; outside, "
               "the fast drive's full-circle shoe carries the chain where the real face has ended")
     summary["in_model_range"] = summary["model_range"]["in_range"]

@@ -53,6 +53,9 @@ def main(argv=None):
         ax[2].plot(rpm, [j["peak_slack_tension_N"] for j in sw], "o-", label="peak slack tension")
         ax[2].plot(rpm, [j["peak_tight_tension_N"] for j in sw], "s-", label="peak tight tension")
         ax[2].plot(rpm, [j["peak_tensioner_force_N"] for j in sw], "^-", label="peak tensioner force")
+        for i, x in enumerate(j["rpm"] for j in sw if not j.get("in_model_range", True)):
+            ax[2].axvspan(x - 250, x + 250, color="0.85", zorder=0,
+                          label="outside the model's range" if i == 0 else None)
         ax[2].set_xlabel("engine speed [rpm]")
         ax[2].set_ylabel("peak [N]")
         ax[2].set_yscale("log")

@@ -117,3 +117,24 @@ def test_detailed_runs():
     assert 20.0 < float(np.mean(tab["tight_tension"])) < 1500.0
     assert np.all(np.isfinite(tab["tensioner_force"]))
     assert tab["active_contacts"].min() > 20
+    assert s["solver_error"] is None
+
+
+def test_stabilised_coupling_uses_the_fmu_jacobian():
+    """The stabilised coupling switches the FMU's step Jacobian on (stepJacobian.enabled):
+    with it off its outputs read 0 and every step would be held explicitly ('clamped')."""
+    from tensioner_link import TensionerLink, JACOBIAN_SWITCH
+    link = TensionerLink(None, mode="stabilised")
+    try:
+        names = {v.name for v in link.port.model_description.modelVariables}
+        if JACOBIAN_SWITCH not in names:
+            pytest.skip("FMU without the step-Jacobian switch")
+        link.start(0.0, 0.0, 0.0)
+        for i in range(20):
+            link.begin_step(i * 1e-5, 1e-5, 1e-6 * i, 0.1)
+            link.end_step(1e-6 * (i + 1), 0.1)
+        assert link.jacobian == "fmu" and link.clamped == 0
+        K, C = link.port.jacobian()
+        assert C > 0.0
+    finally:
+        link.terminate()

@@ -61,6 +61,7 @@ from typing import Callable, Sequence
 __all__ = [
     "FmuStepError", "FmuPort", "default_fmu_path", "LinearisedForce", "linearised_force",
     "MassChainLoad", "StepResult", "Coupling", "Explicit", "Stabilised", "Iterated", "Fd3",
+    "Impulse",
     "make_coupling", "COUPLINGS", "static_equilibrium",
 ]
 
@@ -112,7 +113,10 @@ class FmuPort:
     def __init__(self, fmu_path: str | None = None, start_values: dict | None = None,
                  tolerance: float | None = None, instance_name: str = "tensioner",
                  log: bool = False,
-                 jacobian_names: tuple[str, str] = ("plunger.dF_ds", "plunger.dF_dv")):
+                 jacobian_names: tuple[str, str] = ("plunger.dF_ds", "plunger.dF_dv"),
+                 step_jacobian: bool | None = None,
+                 mean_names: tuple[str, str, str] = ("plunger.FMean", "plunger.dFMean_ds",
+                                                     "plunger.dFMean_dv")):
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
                                fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
@@ -138,6 +142,14 @@ class FmuPort:
         self._vars = {v.name: v for v in md.modelVariables}
         self._vr = {v.name: v.valueReference for v in md.modelVariables}
         self._jac_names = jacobian_names
+        self._mean_names = mean_names
+        # The step-Jacobian outputs (and FMean's derivatives) read 0 unless the FMU's Boolean
+        # parameter stepJacobian.enabled is true before fmi2ExitInitializationMode. None:
+        # enabled whenever the FMU has that parameter (a coupling that needs no Jacobian turns
+        # it off in Coupling.start, see request_step_jacobian); a start value given by the
+        # caller always wins.
+        self.step_jacobian = step_jacobian
+        self._started = False
         self._unzip = extract(self.fmu_path, unzipdir=tempfile.mkdtemp(prefix="tensioner-fmu-"))
 
         # FMI's logger is printf-like (variadic); a ctypes callback sees only the format
@@ -185,6 +197,14 @@ class FmuPort:
         if self.has_jacobian():
             self._jac_vr = (ctypes.c_uint * 2)(*(self._vr[n] for n in jacobian_names))
             self._jac_val = (ctypes.c_double * 2)()
+        if all(n in self._vr for n in mean_names):
+            self._mean_vr = (ctypes.c_uint * 3)(*(self._vr[n] for n in mean_names))
+            self._mean_val = (ctypes.c_double * 3)()
+        # the admissible input range (docs of the FMU: plunger.s in [-0.1, 0.1] m, plunger.v
+        # in [-100, 100] m/s, chamber volume V0 - pi r^2 s positive along the held motion)
+        self.v_range = self._range("plunger.v", (-100.0, 100.0))
+        self.s_range = self._range("plunger.s", (-0.1, 0.1))
+        self.clamps = 0
         self._terminated = False
 
     # -- set-up -------------------------------------------------------------------------------
@@ -207,11 +227,65 @@ class FmuPort:
         self.fmu.setupExperiment(tolerance=self.tolerance, startTime=t0)
         for name, value in self.start_values.items():
             self._set_start_value(name, value)
+        if (self.JACOBIAN_SWITCH in self._vr and self.JACOBIAN_SWITCH not in self.start_values
+                and self.step_jacobian is not False):
+            self._set_start_value(self.JACOBIAN_SWITCH, True)
+        self._started = True
         self.fmu.setReal([self._vr["plunger.s"], self._vr["plunger.v"]], [s0, v0])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
         self.fmu_seconds += time.perf_counter() - tic
         self.t = t0
+
+    JACOBIAN_SWITCH = "stepJacobian.enabled"
+
+    def request_step_jacobian(self, wanted: bool) -> None:
+        """Before :meth:`start`: switch the FMU's step Jacobian on or off (it about doubles a
+        step's cost), unless the caller's start values or ``step_jacobian`` decided it."""
+        if not self._started and self.step_jacobian is None:
+            self.step_jacobian = bool(wanted)
+
+    def step_jacobian_enabled(self) -> bool:
+        """Whether the step-Jacobian outputs are computed (they read 0 otherwise)."""
+        if self.JACOBIAN_SWITCH not in self._vr:   # an FMU without the switch: always on
+            return True
+        if self.JACOBIAN_SWITCH in self.start_values:
+            return bool(self.start_values[self.JACOBIAN_SWITCH])
+        return self.step_jacobian is not False
+
+    def _range(self, name: str, default: tuple[float, float]) -> tuple[float, float]:
+        var = self._vars.get(name)
+        lo = getattr(var, "min", None) if var is not None else None
+        hi = getattr(var, "max", None) if var is not None else None
+        return (float(lo) if lo not in (None, "") else default[0],
+                float(hi) if hi not in (None, "") else default[1])
+
+    def parameter(self, name: str) -> float:
+        """A parameter's value: the caller's start value, else the model description's."""
+        if name in self.start_values:
+            return float(self.start_values[name])
+        return float(self._vars[name].start)
+
+    def crush_stroke(self) -> float:
+        """The stroke at which the chamber volume V0 - pi r^2 s reaches zero (m)."""
+        return self.parameter("chamber.V0") / (math.pi * self.parameter("plunger.r") ** 2)
+
+    def admissible_velocity(self, s: float, v: float, h: float,
+                            volume_margin: float = 0.05, v_margin: float = 0.99) -> float:
+        """``v`` clamped so that the held motion s + v tau over [0, h] stays in the FMU's
+        admissible range: |v| <= 0.99 * 100 m/s, the stroke within [-0.098, 0.098] m and short
+        of the crush stroke by ``volume_margin`` of V0 (the chamber keeps 5 % of its volume at
+        s = 0). Counts the clamps in ``clamps``."""
+        lo, hi = self.v_range[0] * v_margin, self.v_range[1] * v_margin
+        ds = 0.01 * (self.s_range[1] - self.s_range[0])   # off the range's ends by 1 %
+        s_hi = min(self.s_range[1] - ds, (1.0 - volume_margin) * self.crush_stroke())
+        s_lo = self.s_range[0] + ds
+        hi = min(hi, (s_hi - s) / h)
+        lo = max(lo, (s_lo - s) / h)
+        if v > hi or v < lo:
+            self.clamps += 1
+            return hi if v > hi else lo
+        return v
 
     # -- stepping -----------------------------------------------------------------------------
     def step(self, t: float, h: float, s: float, v: float, a: float | None = None) -> float:
@@ -265,10 +339,34 @@ class FmuPort:
             raise RuntimeError(f"{self.fmu_path} has no interface-Jacobian outputs "
                                f"{self._jac_names}; use the 'fd3' coupling (or "
                                f"Stabilised(jacobian='fd'), development only)")
+        if not self.step_jacobian_enabled():
+            raise RuntimeError(f"{self.fmu_path}: the step Jacobian is off "
+                               f"({self.JACOBIAN_SWITCH} = false), its outputs read 0")
         tic = time.perf_counter()
         self._getReal(self._c, self._jac_vr, 2, self._jac_val)
         self.fmu_seconds += time.perf_counter() - tic
         return self._jac_val[0], self._jac_val[1]
+
+    def has_mean(self) -> bool:
+        """True when the FMU has the step-mean force and its derivatives (plunger.FMean,
+        plunger.dFMean_ds, plunger.dFMean_dv)."""
+        return all(n in self._vr for n in self._mean_names)
+
+    def mean(self) -> tuple[float, float, float]:
+        """(FMean, dFMean/ds_k, dFMean/dv_k) of the last step: the mean of plunger.F over it
+        (its impulse / h, N; inputs held as s_k + v tau) and its derivatives (N/m, N.s/m;
+        0 unless the step Jacobian is on)."""
+        if not self.has_mean():
+            raise RuntimeError(f"{self.fmu_path} has no step-mean force outputs "
+                               f"{self._mean_names}; the 'impulse' coupling needs them")
+        tic = time.perf_counter()
+        self._getReal(self._c, self._mean_vr, 3, self._mean_val)
+        self.fmu_seconds += time.perf_counter() - tic
+        out = (self._mean_val[0], self._mean_val[1], self._mean_val[2])
+        if not math.isfinite(out[0]):
+            raise FmuStepError("fmi2GetReal(plunger.FMean)", 3, self.t, 0.0, math.nan, math.nan,
+                               list(self.messages) + [f"plunger.FMean = {out[0]}"])
+        return out
 
     # -- rollback -----------------------------------------------------------------------------
     def save(self):
@@ -430,6 +528,80 @@ class MassChainLoad:
                 break
         return vm
 
+    # -- the energy-consistent (impulse) step ---------------------------------------------------
+    def chain_energy(self, s: float) -> float:
+        """The chain spring's potential energy U(s), chain(s) = -dU/ds (J): zero when slack."""
+        x = self.preload - self.k_chain * s
+        return 0.5 * x * x / self.k_chain if x > 0.0 else 0.0
+
+    def chain_mean(self, s0: float, s1: float) -> float:
+        """The chain's mean force over the straight path from s0 to s1,
+        (U(s0) - U(s1)) / (s1 - s0): its work h v_mean chain_mean is exactly -dU (a discrete
+        gradient; equal to the trapezoid of the end forces while the chain stays taut)."""
+        ds = s1 - s0
+        if abs(ds) <= 1e-14:
+            return self.chain(0.5 * (s0 + s1))
+        return (self.chain_energy(s0) - self.chain_energy(s1)) / ds
+
+    def chain_mean_slope(self, s0: float, s1: float) -> float:
+        """d chain_mean / d s1."""
+        ds = s1 - s0
+        if abs(ds) <= 1e-14:
+            return 0.5 * self.chain_stiffness(0.5 * (s0 + s1))
+        return (self.chain(s1) - self.chain_mean(s0, s1)) / ds
+
+    def load_mean(self, t: float, h: float) -> float:
+        """The load's exact mean over [t, t+h]: its work along a straight path is
+        h v_mean load_mean."""
+        w = 2.0 * math.pi * self.frequency
+        return self.amplitude * (math.cos(w * t) - math.cos(w * (t + h))) / (w * h)
+
+    def impulse_residual(self, h: float, vm: float, fmu_mean: float, carry: float = 0.0,
+                         load: str = "mean") -> float:
+        """Momentum residual of the impulse step: m (v_{k+1} - v_k) - h (chain_mean +
+        load_mean - fmu_mean) - carry, with v_{k+1} = 2 vm - v_k (N.s)."""
+        s1 = self.s + h * vm
+        L = self.load_mean(self.t, h) if load == "mean" else \
+            0.5 * (self.load(self.t) + self.load(self.t + h))
+        return 2.0 * self.m * (vm - self.v) - h * (self.chain_mean(self.s, s1) + L - fmu_mean) \
+            - carry
+
+    def solve_impulse_step(self, h: float, a: float, c: float, carry: float = 0.0,
+                           load: str = "mean") -> float:
+        """The step's path velocity v_mean of the energy-consistent step
+
+            m (v_{k+1} - v_k) = h (chain_mean(s_k, s_{k+1}) + load_mean - FMean) + carry,
+            s_{k+1} = s_k + h v_mean,  v_mean = (v_k + v_{k+1}) / 2,
+
+        with the FMU's step-mean force FMean = a + c v_mean (c = dFMean/dv >= 0). The residual
+        is increasing in v_mean (U convex, c >= 0): Newton, safeguarded by bisection."""
+        s0 = self.s
+        cc = max(c, 0.0)
+
+        def res(vm):
+            r = self.impulse_residual(h, vm, a + cc * vm, carry, load)
+            dr = 2.0 * self.m - h * h * self.chain_mean_slope(s0, s0 + h * vm) + h * cc
+            return r, dr
+
+        vm = self.v
+        r, dr = res(vm)
+        lo = hi = None
+        for _ in range(100):
+            if r > 0.0:
+                hi = vm if hi is None or vm < hi else hi
+            else:
+                lo = vm if lo is None or vm > lo else lo
+            step = -r / dr
+            vn = vm + step
+            if lo is not None and hi is not None and not (lo < vn < hi):
+                vn = 0.5 * (lo + hi)
+            if abs(vn - vm) <= 1e-15 * max(1.0, abs(vm)):
+                vm = vn
+                break
+            vm = vn
+            r, dr = res(vm)
+        return vm
+
     def advance(self, h: float, v_mean: float) -> None:
         """Commit the step: s += h v_mean, v = 2 v_mean - v, t += h."""
         self.s += h * v_mean
@@ -450,16 +622,19 @@ class StepResult:
     F: float            # the FMU's force at t+h (as stepped, i.e. the committed FMU state)
     fmu_steps: int      # fmi2DoStep calls this host step
     iterations: int = 1
+    F_mean: float = math.nan   # the FMU's mean force over the step (impulse couplings)
 
 
 class Coupling:
     """A coupling strategy: ``step(port, host, h)`` advances both over one host step."""
     name = "coupling"
+    needs_jacobian = False   # the FMU's step Jacobian (stepJacobian.enabled) is switched on
 
     def __init__(self) -> None:
         self.F = math.nan  # the FMU's force at the host's current time
 
     def start(self, port: FmuPort, host: MassChainLoad) -> None:
+        port.request_step_jacobian(self.needs_jacobian)
         port.start(host.t, host.s, host.v)
         self.F = port.get("plunger.F")[0]
 
@@ -512,6 +687,7 @@ class Stabilised(Coupling):
         self.path = path
         if jacobian == "fd":
             self.name = "stabilised-fd"
+        self.needs_jacobian = jacobian == "fmu"
         self._vm_hist: list[float] = []
         self._carry = 0.0
         self.last_linear: LinearisedForce | None = None
@@ -530,7 +706,7 @@ class Stabilised(Coupling):
 
     def step(self, port, host, h):
         t, s_k = host.t, host.s
-        vp = self._v_pred(host)
+        vp = port.admissible_velocity(s_k, self._v_pred(host), h)
         quad = self.path == "quadratic"
         v_k = host.v
         state = port.save()
@@ -546,7 +722,8 @@ class Stabilised(Coupling):
             lin = linearised_force(F1, K, C, s_k, vp, h)
             self.last_linear = lin
             a, c = lin.affine_in_v_mean(s_k)
-            vm = host.solve_step(h, self.F, a, c, extra_impulse=self._carry)
+            vm = port.admissible_velocity(
+                s_k, host.solve_step(h, self.F, a, c, extra_impulse=self._carry), h)
             port.restore(state)
             # s_k + h vm = the host's s_{k+1}; quadratic: also the host's v_{k+1} at t+h
             F = port.step(t, h, s_k, v_k, 2.0 * (vm - v_k) / h) if quad else \
@@ -554,7 +731,13 @@ class Stabilised(Coupling):
             n += 1
         finally:
             port.free(state)
-        self._carry = 0.5 * h * (lin.at_mean_velocity(s_k, vm) - F) if self.defect else 0.0
+        if self.defect:
+            # the momentum the host still owes: h/2 (F_linear - F_corrector) when the step was
+            # solved with the linear force; also what a clamped v_mean left out
+            ext = host.chain(host.s) + host.load(t) + host.chain(s_k + h * vm) + host.load(t + h)
+            self._carry = 0.5 * h * (ext - self.F - F) + self._carry - 2.0 * host.m * (vm - v_k)
+        else:
+            self._carry = 0.0
         host.advance(h, vm)
         self._vm_hist = (self._vm_hist + [vm])[-2:]
         self.F = F
@@ -585,6 +768,7 @@ class Iterated(Coupling):
         self.path = path
         self.stroke_tol, self.max_iter = stroke_tol, max_iter
         self.use_fmu_jacobian = use_fmu_jacobian
+        self.needs_jacobian = use_fmu_jacobian
         self.max_iterations_seen = 0
         self.unconverged = 0
 
@@ -641,23 +825,215 @@ class Iterated(Coupling):
         return StepResult(F, n, n)
 
 
+class Impulse(Coupling):
+    """The energy-consistent coupling, with the FMU's step-mean force ``plunger.FMean`` (its
+    impulse over the step / h, inputs held as s_k + v tau) and ``plunger.dFMean_dv``:
+
+        m (v_{k+1} - v_k) = h (chain_mean + load_mean - FMean) + carry,
+        s_{k+1} = s_k + h v_mean,   v_mean = (v_k + v_{k+1}) / 2,
+
+    ``v_mean`` being the FMU's path velocity: the host's momentum takes the FMU's own impulse,
+    its stroke is the FMU's, and the work the host gives, ``h FMean v_mean``, is exactly the
+    work the tensioner absorbed over its straight path. With the chain's mean over the same
+    path (a discrete gradient of its energy) and the load's exact mean over the step, the
+    host's energy change is ``h v_mean (load_mean - FMean)`` plus the work of the carried
+    impulses (see ``work_carry``): with the step solved exactly (``iterate``) the interface
+    cannot inject energy, whatever the step.
+
+    Two FMU steps: save; predictor with (s_k, v_pred) -> FMean1, D = dFMean/dv; the host's
+    step with FMean ~ FMean1 + D (v_mean - v_pred); restore; corrector with (s_k, v_mean).
+    The momentum the linearisation missed, h (FMean_lin - FMean_corr), is carried into the
+    next step (``defect``). ``passive`` (default): the carried impulse is scaled down so that
+    its work in the next step does not exceed the energy the interface has taken out of the
+    host so far (``-work_carry``; the passivity budget of a time-domain passivity controller):
+    momentum is then exact only while the budget lasts (``momentum_dropped`` sums what was
+    not carried, N.s). ``passive=False`` carries it all (momentum exact, energy not bounded:
+    ``impulse-momentum``). ``iterate``: Newton on v_mean with the FMU's exact FMean and D,
+    bracketed (rolled-back FMU steps to a stroke change below ``stroke_tol``): the reference
+    of the scheme, no defect left. The predictor and the corrector velocities are clamped
+    into the FMU's admissible range (:meth:`FmuPort.admissible_velocity`); a clamped
+    corrector's momentum defect is carried as well. An FMU step whose integrator gives up is
+    redone as sub-steps along the same path (``substepped`` counts them).
+
+    Energy bookkeeping (J, since start): ``work_fmu = sum h FMean v_mean`` (absorbed by the
+    tensioner), ``work_load = sum h load_mean v_mean``, ``work_carry = sum (carry_in -
+    carry_out) v_mean``; ``host_energy(host)`` = kinetic + chain spring energy. Then
+    ``host_energy - host_energy_0 = work_load - work_fmu + work_carry`` to rounding.
+    """
+    name = "impulse"
+    needs_jacobian = True
+
+    def __init__(self, predictor: str = "vmean", defect: bool = True, load: str = "mean",
+                 iterate: bool = False, stroke_tol: float = 1e-13, max_iter: int = 12,
+                 passive: bool = True, substeps: int = 10):
+        super().__init__()
+        self.passive, self.substeps = passive, substeps
+        self.substepped = 0
+        self.momentum_dropped = 0.0
+        if predictor not in ("vmean", "v", "host-trend") or \
+                load not in ("mean", "trapezoid"):
+            raise ValueError((predictor, load))
+        self.predictor, self.defect, self.load, self.iterate = predictor, defect, load, iterate
+        self.stroke_tol, self.max_iter = stroke_tol, max_iter
+        if iterate:
+            self.name = "impulse-iterated"
+        self._vm_prev: float | None = None
+        self._vm_prev2: float | None = None
+        self._D_prev = 0.0
+        self._Fm_prev = math.nan
+        self._carry = 0.0
+        self.F_mean = math.nan
+        self.work_fmu = self.work_load = self.work_carry = 0.0
+        self.energy0 = math.nan
+        self.unconverged = 0
+        self.max_iterations_seen = 0
+        self.debug = False
+
+    @staticmethod
+    def host_energy(host: MassChainLoad) -> float:
+        """Kinetic energy of the mass plus the chain spring's energy (J)."""
+        return 0.5 * host.m * host.v * host.v + host.chain_energy(host.s)
+
+    def start(self, port, host):
+        if not port.has_mean():
+            port.mean()  # raises with the reason
+        super().start(port, host)
+        if not port.step_jacobian_enabled():
+            port.jacobian()  # raises: dFMean_dv would read 0
+        self.energy0 = self.host_energy(host)
+
+    def _predict(self, host: MassChainLoad, h: float) -> float:
+        """The predictor's path velocity."""
+        p = self.predictor
+        if p == "v" or self._vm_prev is None:
+            return host.v
+        if p == "vmean":
+            return self._vm_prev
+        # 'host-trend': the host's own step with the last step's slope D and its mean force
+        # extrapolated in time, 2 F(t_k) - FMean_{k-1}
+        Fm = 2.0 * self.F - self._Fm_prev
+        return host.solve_impulse_step(h, Fm - self._D_prev * self._vm_prev, self._D_prev,
+                                       self._carry, self.load)
+
+    def _fmu_step(self, port: FmuPort, state, t: float, h: float, s: float, v: float):
+        """One FMU step along s + v tau -> (F(t+h), FMean, dFMean/dv). When the FMU's
+        integrator gives up over the step (its step budget: a stiff check-valve corner), the
+        step is redone from ``state`` as ``substeps`` sub-steps along the same path: FMean is
+        their mean, dFMean/dv ~ the mean of (dFMean_dv_i + dFMean_ds_i tau_i) (the sub-steps'
+        start strokes move with v; the carried-over state's sensitivity is left out)."""
+        try:
+            F = port.step(t, h, s, v)
+            Fm, _, D = port.mean()
+            return F, Fm, D, 1
+        except FmuStepError as e:
+            if e.function != "fmi2DoStep" or not any("integrator steps" in m
+                                                     for m in e.log[-1:]) or not self.substeps:
+                raise
+        self.substepped += 1
+        port.restore(state)
+        n, dt = self.substeps, h / self.substeps
+        Fm = D = 0.0
+        for i in range(n):
+            F = port.step(t + i * dt, dt, s + v * i * dt, v)
+            fm, ds, dv = port.mean()
+            Fm += fm / n
+            D += (dv + ds * i * dt) / n
+        return F, Fm, D, n
+
+    def step(self, port, host, h):
+        t, s_k, v_k = host.t, host.s, host.v
+        vp = self._predict(host, h)
+        vp = port.admissible_velocity(s_k, vp, h)
+        state = port.save()
+        n = 0
+        try:
+            F_end, Fm, D, k = self._fmu_step(port, state, t, h, s_k, vp)
+            n += k
+            v_fmu = vp   # the path velocity the FMU's state was stepped with
+            lo = hi = None   # iterate: a bracket of the root, (v, residual) with r < 0 / r > 0
+            if self.passive and self._carry != 0.0:
+                # the carried impulse may do at most the work the interface has taken out of
+                # the host so far (budget = -work_carry >= 0): scale it down
+                budget = max(0.0, -self.work_carry)
+                vm0 = host.solve_impulse_step(h, Fm - D * v_fmu, D, self._carry, self.load)
+                w = self._carry * vm0
+                if w > budget:
+                    self.momentum_dropped += abs(self._carry) * (1.0 - budget / w)
+                    self._carry *= budget / w
+            while True:
+                vm = host.solve_impulse_step(h, Fm - D * v_fmu, D, self._carry, self.load)
+                vm = port.admissible_velocity(s_k, vm, h)
+                if self.iterate:
+                    if abs(vm - v_fmu) * h <= self.stroke_tol:
+                        break    # converged: keep the FMU's path v_fmu (mass consistent)
+                    # safeguard: the residual is increasing in v_mean; keep a bracket from the
+                    # FMU's exact evaluations, bisect when Newton leaves it (a check-valve
+                    # event makes FMean kinked in v_mean)
+                    r = host.impulse_residual(h, v_fmu, Fm, self._carry, self.load)
+                    if r < 0.0:
+                        lo = v_fmu if lo is None else max(lo, v_fmu)
+                    else:
+                        hi = v_fmu if hi is None else min(hi, v_fmu)
+                    if lo is not None and hi is not None:
+                        if abs(hi - lo) * h <= self.stroke_tol:
+                            break
+                        if not (min(lo, hi) < vm < max(lo, hi)):
+                            vm = 0.5 * (lo + hi)
+                port.restore(state)
+                F_end, Fm, D, k = self._fmu_step(port, state, t, h, s_k, vm)
+                n += k
+                if self.debug:
+                    print(f"  it {n}: v {vm!r} FMean {Fm!r} D {D:.6g} r "
+                          f"{host.impulse_residual(h, vm, Fm, self._carry, self.load):.3e}")
+                v_fmu = vm
+                if not self.iterate:
+                    break
+                if n >= self.max_iter:
+                    self.unconverged += 1
+                    break
+        finally:
+            port.free(state)
+        vm = v_fmu
+        carry_in = self._carry
+        # the momentum the host still owes (zero when the step was solved with the FMU's
+        # exact FMean at this v_mean): h (chain + load - FMean) + carry - m (v_{k+1} - v_k)
+        owed = -host.impulse_residual(h, vm, Fm, carry_in, self.load)
+        self._carry = owed if self.defect else 0.0
+        L = host.load_mean(t, h) if self.load == "mean" else \
+            0.5 * (host.load(t) + host.load(t + h))
+        self.work_fmu += h * Fm * vm
+        self.work_load += h * L * vm
+        self.work_carry += (carry_in - owed) * vm
+        host.advance(h, vm)
+        self._vm_prev2, self._vm_prev = self._vm_prev, vm
+        self._D_prev, self._Fm_prev = D, Fm
+        self.F, self.F_mean = F_end, Fm
+        self.max_iterations_seen = max(self.max_iterations_seen, n)
+        return StepResult(F_end, n, n, Fm)
+
+
 COUPLINGS: dict[str, Callable[[], Coupling]] = {
     "explicit": Explicit,
     "fd3": Fd3,
     "stabilised": Stabilised,
     "stabilised-fd": lambda: Stabilised(jacobian="fd"),
     "iterated": Iterated,
-    "iterated-quadratic": lambda: Iterated(path="quadratic"),
-    "stabilised-fd-quadratic": lambda: Stabilised(jacobian="fd", path="quadratic"),
-    "stabilised-quadratic": lambda: Stabilised(path="quadratic"),
-    "stabilised-fd-v": lambda: Stabilised(jacobian="fd", predictor="v"),
-    "stabilised-fd-nodefect": lambda: Stabilised(jacobian="fd", defect=False),
+    "impulse": Impulse,
+    "impulse-momentum": lambda: Impulse(passive=False),
+    "impulse-iterated": lambda: Impulse(iterate=True),
+    "impulse-nodefect": lambda: Impulse(defect=False),
+    "impulse-host-trend": lambda: Impulse(predictor="host-trend"),
+    "impulse-trapezoid-load": lambda: Impulse(load="trapezoid"),
 }
 
 
 def make_coupling(name: str) -> Coupling:
-    """A fresh coupling by name: explicit, fd3, stabilised, stabilised-fd, iterated."""
-    return COUPLINGS[name]()
+    """A fresh coupling by name: explicit, fd3, stabilised, stabilised-fd, iterated, impulse,
+    impulse-iterated (and the variants of :data:`COUPLINGS`)."""
+    c = COUPLINGS[name]()
+    if isinstance(c, Impulse):
+        c.name = name
+    return c
 
 
 # --------------------------------------------------------------------------------------------

@@ -22,13 +22,30 @@ from exudyn.itemInterface import (NodeRigidBody2D, ObjectRigidBody2D, MarkerBody
                                   MarkerBodyPosition, MarkerNodeCoordinate, NodePointGround,
                                   ObjectGround, RevoluteJoint2D, CoordinateConstraint,
                                   ObjectConnectorSpringDamper, ObjectContactCurveCircles,
-                                  NodeGenericData, LoadTorqueVector)
+                                  NodeGenericData, LoadTorqueVector, LoadForceVector)
 
 from drive import Drive, Geometry, crank_angle, cam_torque, tangent, arc, rot, pitch_radius
 from tensioner_link import TensionerLink
 
 CONTACT_STIFFNESS = float(os.environ.get("CHAIN_DRIVE_CONTACT_K", "1e10"))  # contactModel 1: ~100 N at 17 um for a 2.5 mm roller at 1e10
 CONTACT_DAMPING = float(os.environ.get("CHAIN_DRIVE_CONTACT_D", "0"))
+# Joint friction of the chain (pin in bush), as a viscous torque on the relative rotation rate
+# of neighbouring links, M = -c (w_i - w_{i-1}): zero on a straight span and on a sprocket
+# (links turn together), acting where the chain articulates and on the links' zigzag. c = 1e-4
+# N m s: the Coulomb joint friction mu T r_pin = 0.1 x 300 N x 1.5 mm = 0.045 N m reached at
+# 450 rad/s (a link turning 2 pi/21 while its roller seats, about 0.7 ms); it gives the zigzag
+# mode of a span (4 T / p per roller at 300 N, 1.6 kHz) a damping ratio of about 0.8. Applied
+# as loads from the step's start (explicit: h c_roller / m = 0.02 at 1.25e-6 s).
+JOINT_DAMPING = float(os.environ.get("CHAIN_DRIVE_JOINT_DAMPING", "1e-4"))
+# Newton's relative tolerance (Exudyn's default 1e-8): steps failed at 2e-7 after 25
+# iterations of the modified Newton (linear convergence near a contact's switch)
+NEWTON_RTOL = float(os.environ.get("CHAIN_DRIVE_NEWTON_RTOL", "1e-8"))
+# segments per tooth seat (an arc of 140 - 90/z deg): the contact force follows the nearest
+# segment's normal, so a roller crossing a vertex turns it by the angle between segments
+SEAT_SEGMENTS = int(os.environ.get("CHAIN_DRIVE_NSEAT", "6"))
+# the solve runs in chunks of this length; a chunk whose Newton fails is redone with smaller steps
+CHUNK = float(os.environ.get("CHAIN_DRIVE_CHUNK", "1e-3"))
+CONTACT_DAMPING_FACES = float(os.environ.get("CHAIN_DRIVE_CONTACT_D_FACES", str(CONTACT_DAMPING)))
 
 
 # ------------------------------------------------------------------ geometry of the chain
@@ -139,7 +156,7 @@ def sprocket_profile(teeth, pitch, roller_d, offset):
     Ra = R + 0.625 * pitch - 0.5 * roller_d
     w = 2 * math.pi / teeth
     pts = []
-    nseat = 6
+    nseat = SEAT_SEGMENTS
     for k in range(teeth):
         b = offset + k * w
         pts.append(Ra * np.array([math.cos(b - 0.5 * w), math.sin(b - 0.5 * w)]))
@@ -264,6 +281,8 @@ class DetailedDrive:
             b = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nd, mass=m_link, inertia=J_roll))
             self.roller_nodes.append(nd)
             self.roller_markers.append(mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0, 0, 0])))
+        self.roller_loads = [mbs.AddLoad(LoadForceVector(markerNumber=mk, loadVector=[0, 0, 0]))
+                             for mk in self.roller_markers]
         k_link = ch.EA / ch.pitch
         c_link = 2 * ch.damping_ratio_link * math.sqrt(k_link * 0.5 * m_link)
         self.k_link, self.c_link = k_link, c_link
@@ -287,7 +306,8 @@ class DetailedDrive:
                 self.contact[bi, i] = mbs.AddObject(ObjectContactCurveCircles(
                     markerNumbers=[mk, self.roller_markers[i]], nodeNumber=dn,
                     circlesRadii=[r_roll], segmentsData=exu.MatrixContainer(prof),
-                    contactStiffness=CONTACT_STIFFNESS, contactDamping=CONTACT_DAMPING,
+                    contactStiffness=CONTACT_STIFFNESS,
+                    contactDamping=CONTACT_DAMPING_FACES if name in ("shoe", "guide") else CONTACT_DAMPING,
                     contactModel=1, activeConnector=False))
         self.body_names = [b[0] for b in bodies]
         mbs.SetPreStepUserFunction(self._prestep)
@@ -340,6 +360,22 @@ class DetailedDrive:
         self.active = want
         return P
 
+    def _joint_friction(self, P):
+        """Loads of the joint friction (JOINT_DAMPING) from the state at the step's start."""
+        _, V = self.roller_state()
+        d = np.roll(P, -1, axis=0) - P              # link i: roller i -> i+1
+        dv = np.roll(V, -1, axis=0) - V
+        L2 = np.sum(d * d, axis=1)
+        w = (d[:, 0] * dv[:, 1] - d[:, 1] * dv[:, 0]) / L2     # link rotation rates
+        M = -JOINT_DAMPING * (w - np.roll(w, 1))   # joint i (roller i): on link i, -M on link i-1
+        Mlink = M - np.roll(M, -1)                  # net torque on link i (joints i and i+1)
+        perp = np.stack([-d[:, 1], d[:, 0]], axis=1) / L2[:, None]
+        Fb = Mlink[:, None] * perp                  # torque as a couple: +Fb on i+1, -Fb on i
+        F = np.roll(Fb, 1, axis=0) - Fb
+        self.joint_power = float(np.sum(M * (w - np.roll(w, 1))))
+        for ld, f in zip(self.roller_loads, F):
+            self.mbs.SetLoadParameter(ld, "loadVector", [float(f[0]), float(f[1]), 0.0])
+
     def span_tensions(self, P, V):
         """Tensions of the links nearest to the midpoints of the tight, top and the two slack
         strands (either side of the shoe)."""
@@ -370,6 +406,8 @@ class DetailedDrive:
             sp = self.sprockets[key]
             th = mbs.GetNodeOutput(sp["node"], exu.OutputVariableType.Coordinates)[2]
             mbs.SetLoadParameter(sp["load"], "loadVector", [0, 0, -cam_torque(th, self.d.loads, ph)])
+        if JOINT_DAMPING > 0:
+            self._joint_friction(P)
         k, s_ref, F_off = self.link.begin_step(t, h, s, v)
         mbs.SetObjectParameter(self.spring, "stiffness", k)
         mbs.SetObjectParameter(self.spring, "referenceLength", self.D + s_ref)
@@ -412,6 +450,67 @@ class DetailedDrive:
                           Ts2, self.link.F, s, v, p, xb, speed, lev["m_chain"], lev["m_plunger"],
                           lev["theta"], lev["Lt"], lev["L"], int(self.active.sum())])
 
+    def _snapshot(self):
+        sd, cur = self.mbs.systemData, exu.ConfigurationType.Current
+        return dict(q=np.array(sd.GetODE2Coordinates(cur)), v=np.array(sd.GetODE2Coordinates_t(cur)),
+                    d=np.array(sd.GetDataCoordinates(cur)), fmu=self.link.port.save(), F=self.link.F,
+                    rows=len(self.rows), t_rec=self.t_rec, nstep=self.nstep, active=self.active.copy())
+
+    def _restore(self, snap):
+        sd, ini = self.mbs.systemData, exu.ConfigurationType.Initial
+        sd.SetODE2Coordinates(snap["q"], ini)
+        sd.SetODE2Coordinates_t(snap["v"], ini)
+        sd.SetDataCoordinates(snap["d"], ini)
+        if self.link._state is not None:         # a step left half done by the failure
+            self.link.port.free(self.link._state)
+            self.link._state = None
+        self.link.port.restore(snap["fmu"])
+        self.link.F = snap["F"]
+        del self.rows[snap["rows"]:]
+        self.t_rec, self.nstep = snap["t_rec"], snap["nstep"]
+        for bi, i in np.argwhere(snap["active"] != self.active):
+            self.mbs.SetObjectParameter(int(self.contact[bi, i]), "activeConnector", bool(snap["active"][bi, i]))
+        self.active = snap["active"].copy()
+
+    def _solve_in_chunks(self, ss, t_end, h):
+        """SolveDynamic over chunks of CHUNK seconds, each from the state the last one ended in.
+        Exudyn's Newton on the contacts fails now and then at its minimum step (a roller's
+        nearest segment switching inside the iteration: the residual stalls); such a chunk is
+        rolled back (system, contact data, FMU state, records) and solved again with half and
+        then a quarter of the step, which takes it past the configuration."""
+        t = 0.0
+        n_chunk = max(1, int(round(CHUNK / h)))
+        while t < t_end - 0.5 * h and self.error is None:
+            n = min(n_chunk, int(round((t_end - t) / h)))
+            snap = self._snapshot()
+            for k, div in enumerate((1, 2, 4)):
+                if k:
+                    self._restore(snap)
+                    self.chunk_retries += 1
+                else:
+                    sd, cur, ini = self.mbs.systemData, exu.ConfigurationType.Current, exu.ConfigurationType.Initial
+                    sd.SetODE2Coordinates(snap["q"], ini)
+                    sd.SetODE2Coordinates_t(snap["v"], ini)
+                    sd.SetDataCoordinates(snap["d"], ini)
+                self.t_done = t
+                ss.timeIntegration.startTime = t
+                ss.timeIntegration.endTime = t + n * h
+                ss.timeIntegration.numberOfSteps = n * div
+                ss.timeIntegration.minimumStepSize = h / div / 64
+                try:
+                    ok = exu.SolveDynamic(self.mbs, ss, storeSolver=False)
+                    err = None if ok is not False else "SolveDynamic returned False"
+                except Exception as exc:
+                    err = f"{type(exc).__name__} at t = {self.t_done:.6g} s: {str(exc)[-600:]}"
+                if err is None:
+                    break
+            self.link.port.free(snap["fmu"])
+            if err is not None:
+                self.error = err + f" (after the chunk from {t:.6g} s was retried with h/2, h/4)"
+                break
+            t += n * h
+            self.t_done = t
+
     def run(self, t_end, h, progress=None):
         self.h = h
         self.t_done, self.t_rec = 0.0, -1.0
@@ -433,6 +532,7 @@ class DetailedDrive:
         ss.timeIntegration.adaptiveStepRecoveryIterations = int(os.environ.get("CHAIN_DRIVE_RECOVERY_IT", "7"))
         ss.timeIntegration.verboseMode = int(os.environ.get("CHAIN_DRIVE_VERBOSE", "0"))
         ss.timeIntegration.newton.useModifiedNewton = True
+        ss.timeIntegration.newton.relativeTolerance = NEWTON_RTOL
         # the contacts' active sets (gaps per segment) are updated after Newton: one update per
         # step, no repeated iteration (the area-based contact force is continuous in the gap)
         ss.timeIntegration.discontinuous.maxIterations = int(os.environ.get("CHAIN_DRIVE_DISC_IT", "1"))
@@ -442,11 +542,9 @@ class DetailedDrive:
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         t0 = time.perf_counter()
         self.error = None
-        try:
-            exu.SolveDynamic(self.mbs, ss, storeSolver=False)
-        except Exception as exc:   # keep what was recorded; the job reports the failure
-            self.error = f"{type(exc).__name__} at t = {self.t_done:.6g} s: {str(exc)[-600:]}"
+        self.chunk_retries = 0
+        self._solve_in_chunks(ss, t_end, h)
         self.wall = time.perf_counter() - t0
         s, v = self.plunger_state()
-        self._record(n * h, s, v)
+        self._record(self.t_done, s, v)     # the end of the last step done (a failed run: before n h)
         return np.array(self.rows)

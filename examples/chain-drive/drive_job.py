@@ -78,6 +78,9 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     else:
         mask = tab["t"] >= 0.5 * t_end
         window = f"t from {0.5 * t_end:g} s to {t_end:g} s"
+    if not mask.any():             # a run that failed early: whatever it recorded
+        mask = np.ones(len(tab["t"]), dtype=bool)
+        window = f"t from 0 to {t_end:g} s (failed early)"
     m = mask
     summary = dict(
         level=level, rpm=rpm, coupling=link.name, h_s=h, t_end_s=t_end, window=window,
@@ -103,6 +106,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         fmu_time_share=link.port.fmu_seconds / wall,
         repeated_steps=link.repeated, clamped_jacobians=link.clamped,
         substepped_fmu_steps=link.substepped, solver_error=solver_error,
+        chunk_retries=getattr(model, "chunk_retries", None),
         plunger_stop=dict(stroke_mm=1e3 * link.stop_stroke, stiffness_N_m=link.stop_stiffness,
                           steps_on_stop=link.stop_steps, max_depth_mm=1e3 * link.max_stop_depth),
     )

@@ -29,6 +29,15 @@ force it needs *during* that step is the coupling:
     ``v_mean`` (Newton with the FMU's ``C`` when it has one, else secant after a rolled-back
     finite difference). Several FMU steps per host step.
 
+``impulse`` (and ``impulse-momentum``, ``impulse-iterated``)
+    The energy-consistent coupling on the FMU's step-mean force ``plunger.FMean`` (impulse
+    over the step / h) and ``plunger.dFMean_dv``: the host's momentum takes the FMU's exact
+    impulse, its stroke the FMU's straight path ``s_k + v_mean tau``, so the work the host
+    gives, ``h FMean v_mean``, is the work the tensioner absorbed. Two FMU steps (predictor,
+    corrector); the linearisation's momentum defect is carried into the next step, bounded by
+    a passivity budget (``impulse``) or in full (``impulse-momentum``); ``impulse-iterated``
+    solves the step exactly (the scheme's reference). See :class:`Impulse`.
+
 ``fd3``
     The baseline the issue measured: the stabilised scheme with ``C`` from a rolled-back
     finite difference instead of the FMU's Jacobian: three FMU steps per host step. Used also
@@ -40,6 +49,12 @@ chain as a tension-only spring pulling the plunger into the housing, a sinusoida
 step solver :meth:`MassChainLoad.solve_step` takes the FMU force as an affine function of the
 step's mean velocity, :class:`LinearisedForce`, which is also what the Exudyn drive turns
 into a spring-damper (:meth:`LinearisedForce.spring_damper`).
+
+The step-Jacobian outputs (and FMean's derivatives) read 0 unless the FMU's parameter
+``stepJacobian.enabled`` is true: :class:`FmuPort` switches it on when the FMU has it, the
+couplings that need no Jacobian switch it off (:meth:`FmuPort.request_step_jacobian`), and a
+caller's start value wins. :meth:`FmuPort.admissible_velocity` clamps a path velocity into the
+FMU's input range (used by the predictor and corrector steps).
 
 The FMU path: argument, else the environment variable ``HYDRAULIC_TENSIONER_FMU``, else
 ``target/fmu/HydraulicTensioner.fmu`` under the repository root (:func:`default_fmu_path`).
@@ -92,8 +107,8 @@ class FmuStepError(RuntimeError):
         last = self.log[-1] if self.log else "(the FMU logged nothing)"
         hint = (f"the host's inputs left the model's range or its integrator failed over the "
                 f"step: try a communication step of {h / 10:.3g} s (h/10), or the "
-                f"'stabilised' coupling (an implicit host step with the FMU's Jacobian) at "
-                f"this step")
+                f"'impulse' coupling (an implicit host step on the FMU's step-mean force) "
+                f"at this step")
         super().__init__(f"{function} -> {label} at t={t:.9g} s, h={h:.3g} s, "
                          f"plunger.s={s:.6g} m, plunger.v={v:.6g} m/s. FMU: {last}. Hint: {hint}")
 

@@ -45,6 +45,7 @@ NEWTON_RTOL = float(os.environ.get("CHAIN_DRIVE_NEWTON_RTOL", "1e-8"))
 SEAT_SEGMENTS = int(os.environ.get("CHAIN_DRIVE_NSEAT", "6"))
 # the solve runs in chunks of this length; a chunk whose Newton fails is redone with smaller steps
 CHUNK = float(os.environ.get("CHAIN_DRIVE_CHUNK", "1e-3"))
+RETRY_DIVISIONS = (1, 2, 4, 3, 6, 8)
 CONTACT_DAMPING_FACES = float(os.environ.get("CHAIN_DRIVE_CONTACT_D_FACES", str(CONTACT_DAMPING)))
 
 
@@ -476,14 +477,14 @@ class DetailedDrive:
         """SolveDynamic over chunks of CHUNK seconds, each from the state the last one ended in.
         Exudyn's Newton on the contacts fails now and then at its minimum step (a roller's
         nearest segment switching inside the iteration: the residual stalls); such a chunk is
-        rolled back (system, contact data, FMU state, records) and solved again with half and
-        then a quarter of the step, which takes it past the configuration."""
+        rolled back (system, contact data, FMU state, records) and solved again with smaller
+        steps (RETRY_DIVISIONS: a different step sequence takes it past the configuration)."""
         t = 0.0
         n_chunk = max(1, int(round(CHUNK / h)))
         while t < t_end - 0.5 * h and self.error is None:
             n = min(n_chunk, int(round((t_end - t) / h)))
             snap = self._snapshot()
-            for k, div in enumerate((1, 2, 4)):
+            for k, div in enumerate(RETRY_DIVISIONS):
                 if k:
                     self._restore(snap)
                     self.chunk_retries += 1
@@ -506,7 +507,8 @@ class DetailedDrive:
                     break
             self.link.port.free(snap["fmu"])
             if err is not None:
-                self.error = err + f" (after the chunk from {t:.6g} s was retried with h/2, h/4)"
+                self.error = err + (f" (after the chunk from {t:.6g} s was retried with h/"
+                                    + ", h/".join(str(x) for x in RETRY_DIVISIONS[1:]) + ")")
                 break
             t += n * h
             self.t_done = t

@@ -25,6 +25,9 @@ from drive import Drive, Geometry, static_equilibrium  # noqa: E402
 import results  # noqa: E402
 
 
+SOLVER_FAILED = 3   # exit status of a job whose solve failed after writing what it recorded
+
+
 def rest_force(fmu, start_values):
     from tensioner_link import TensionerLink
     link = TensionerLink(fmu, mode="explicit", start_values=start_values)
@@ -174,6 +177,9 @@ def main(argv=None):
                       a.t_end)
     print(json.dumps({k: s[k] for k in ("peak_slack_tension_N", "peak_tensioner_force_N",
                                          "real_time_factor", "fmu_time_share")}), file=sys.stderr)
+    if s.get("solver_error"):     # outputs written (what was recorded); the status says it failed
+        print(f"drive_job: solver failed: {s['solver_error']}", file=sys.stderr)
+        sys.exit(SOLVER_FAILED)
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ PY=$("$HERE/setup_venv.sh")
 OUT=${CHAIN_DRIVE_OUT:-$ROOT/target/chain-drive/$mode-$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$OUT"
 JOBS=${CHAIN_DRIVE_JOBS:-2}
+status=0
 # Run outside the installed package: exudyn's `types` subpackage shadows the standard
 # library's when exudyn's folder is the working directory.
 cd "$HERE"
@@ -43,8 +44,11 @@ else
     "$PY" sweep.py --out "$OUT/fast-sweep" --rpm 1000,2000,3000,4000,5000,6000 --jobs "$JOBS" \
         --progress >/dev/null
     echo "chain-drive: detailed drive at $DRPM rpm" >&2
+    # a detailed job whose solve fails keeps what it recorded (status 3): the run goes on and
+    # ends with that status
     "$PY" sweep.py --out "$OUT/detailed" --level detailed --rpm "$DRPM" --jobs "$JOBS" \
-        --progress --settle-revs 1 --revs 1 >/dev/null
+        --progress --settle-revs 1 --revs 1 >/dev/null || status=$?
+    [[ $status == 0 || $status == 3 ]] || exit "$status"
     "$PY" compare.py --fast "$OUT/fast-sweep/fast-3000rpm" --detailed "$OUT/detailed/detailed-3000rpm" \
         --out "$OUT/compare" >/dev/null
     "$PY" bench.py --out "$OUT/bench.json" >&2
@@ -75,3 +79,4 @@ json.dump(s, open(os.path.join(out, "summary.json"), "w"), indent=1)
 PYEOF
 fi
 echo "$OUT"
+exit "$status"

@@ -25,7 +25,7 @@ def job(args):
            "--out", out] + extra
     t0 = time.perf_counter()
     r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
+    if r.returncode not in (0, 3):     # 3: the solve failed, the job wrote what it recorded
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{r.stderr[-3000:]}")
     with open(os.path.join(out, "summary.json")) as f:
         s = json.load(f)
@@ -100,6 +100,10 @@ def main(argv=None):
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summ, f, indent=1)
     print(a.out)
+    failed = [r["rpm"] for r in rows if r.get("solver_error")]
+    if failed:
+        print(f"sweep: the solver failed at {failed} rpm (see their summary.json)", file=sys.stderr)
+        sys.exit(3)
 
 
 if __name__ == "__main__":

@@ -72,6 +72,10 @@ f["folder"], d["folder"] = "fast-sweep", "detailed"
 s = dict(peak_slack_tension_N=f["peak_slack_tension_N"], peak_tensioner_force_N=f["peak_tensioner_force_N"],
          real_time_factor=f["real_time_factor"], real_time_factor_means=f["real_time_factor_means"] + " (fast drive)",
          fmu_time_share=f["fmu_time_share"],
+         peaks_mean="over all fast speeds, 6000 rpm (outside the model's range) included; "
+                    "the *_in_model_range_N figures leave out-of-range speeds out",
+         peak_slack_tension_in_model_range_N=max(j["peak_slack_tension_N"] for j in f["jobs"] if j["in_model_range"]),
+         peak_tensioner_force_in_model_range_N=max(j["peak_tensioner_force_N"] for j in f["jobs"] if j["in_model_range"]),
          fast_against_speed=per_speed("fast", f), detailed_against_speed=per_speed("detailed", d),
          fast_rpm_outside_model_range=f.get("rpm_outside_model_range"),
          fast_vs_detailed_3000rpm=c, bench=b["cases"], fast=f, detailed=d)

@@ -1200,15 +1200,22 @@ enum Kind {
     Impact,
 }
 
-/// Largest relative error of the step Jacobian against central differences with rollback, per
-/// kind of step, over the second cycle of a sine of amplitude `a` and frequency `f` at
-/// communication steps `h` (every `every`-th step, and every step with an event).
-fn fd_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 4])> {
+/// Drives the second cycle of a sine of amplitude `a` and frequency `f` at communication steps
+/// `h` and, at every `every`-th step and every step with an event, calls `check(fmu, t, s, v)`
+/// with the instance back at the step's start: the largest of each of its relative errors per
+/// kind of step, with the count of steps checked.
+fn worst_per_kind<const M: usize>(
+    a: f64,
+    f: f64,
+    h: f64,
+    every: usize,
+    mut check: impl FnMut(&Fmu, f64, f64, f64) -> [f64; M],
+) -> Vec<(Kind, usize, [f64; M])> {
     let fmu = tight();
     let w = 2.0 * PI * f;
     let n = (1.0 / f / h).round() as usize;
     drive_sine(&fmu, a, f, h, 0, n);
-    let mut worst: Vec<(Kind, usize, [f64; 4])> = Vec::new();
+    let mut worst: Vec<(Kind, usize, [f64; M])> = Vec::new();
     for k in n..2 * n {
         let t = k as f64 * h;
         let (s, v) = (a * (w * t).sin(), a * w * (w * t).cos());
@@ -1227,28 +1234,7 @@ fn fd_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 4]
         };
         if events(&fmu) != e0 || k % every == 0 {
             assert_eq!(fmu.set_state(saved), OK);
-            let (j, fd) = jacobian_and_differences(&fmu, t, h, s, v);
-            // The pressure's: relative to the difference quotient with a floor of 1e-4 of
-            // k/A (k h/A), since open, dp/ds crosses zero: below the floor the pressure term
-            // moves K (C) by less than 1e-4 of the spring's, and the quotient itself resolves
-            // dp/ds only to about 0.03 Pa/m per unit in the last place of p (worst open step
-            // with the squeeze film: -18.41 against -18.54 Pa/m, 4 ulps of p apart). The
-            // force's, k + A dp/ds (k h + A dp/dv), can cancel: relative to the larger of its
-            // two terms.
-            let params = Params::default();
-            let k = params.spring_k;
-            let area = crate::model::plunger::area(params.plunger_r);
-            let scale = [
-                k.max(area * fd[2].abs()),
-                (k * h).max(area * fd[3].abs()),
-                fd[2].abs() + 1e-4 * k / area,
-                fd[3].abs() + 1e-4 * k * h / area,
-            ];
-            let mut rel = [0.0; 4];
-            for ((r, (x, d)), sc) in rel.iter_mut().zip(j.iter().zip(&fd)).zip(scale) {
-                *r = (x - d).abs() / sc;
-            }
-
+            let rel = check(&fmu, t, s, v);
             match worst.iter_mut().find(|(kd, _, _)| *kd == kind) {
                 Some((_, count, w)) => {
                     *count += 1;
@@ -1262,6 +1248,36 @@ fn fd_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 4]
         fmu.free_state(saved);
     }
     worst
+}
+
+/// Largest relative error of the step Jacobian against central differences with rollback, per
+/// kind of step, over the second cycle of a sine of amplitude `a` and frequency `f` at
+/// communication steps `h` (every `every`-th step, and every step with an event).
+fn fd_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 4])> {
+    worst_per_kind(a, f, h, every, |fmu, t, s, v| {
+        let (j, fd) = jacobian_and_differences(fmu, t, h, s, v);
+        // The pressure's: relative to the difference quotient with a floor of 1e-4 of
+        // k/A (k h/A), since open, dp/ds crosses zero: below the floor the pressure term
+        // moves K (C) by less than 1e-4 of the spring's, and the quotient itself resolves
+        // dp/ds only to about 0.03 Pa/m per unit in the last place of p (worst open step
+        // with the squeeze film: -18.41 against -18.54 Pa/m, 4 ulps of p apart). The
+        // force's, k + A dp/ds (k h + A dp/dv), can cancel: relative to the larger of its
+        // two terms.
+        let params = Params::default();
+        let k = params.spring_k;
+        let area = crate::model::plunger::area(params.plunger_r);
+        let scale = [
+            k.max(area * fd[2].abs()),
+            (k * h).max(area * fd[3].abs()),
+            fd[2].abs() + 1e-4 * k / area,
+            fd[3].abs() + 1e-4 * k * h / area,
+        ];
+        let mut rel = [0.0; 4];
+        for ((r, (x, d)), sc) in rel.iter_mut().zip(j.iter().zip(&fd)).zip(scale) {
+            *r = (x - d).abs() / sc;
+        }
+        rel
+    })
 }
 
 fn assert_within(case: &str, worst: &[(Kind, usize, [f64; 4])], kind: Kind, tol: f64) {
@@ -1471,58 +1487,24 @@ fn mean_and_differences(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> ([f64; 3],
 /// reference, of `dFMean_ds` and `dFMean_dv` against central differences, of the work
 /// `h FMean v` against the reference's `int F v dt`, and the reference's own error estimate.
 fn mean_errors(a: f64, f: f64, h: f64, every: usize) -> Vec<(Kind, usize, [f64; 5])> {
-    let fmu = tight();
-    let w = 2.0 * PI * f;
-    let n = (1.0 / f / h).round() as usize;
-    drive_sine(&fmu, a, f, h, 0, n);
-    let params = Params::default();
-    let k = params.spring_k;
-    let mut worst: Vec<(Kind, usize, [f64; 5])> = Vec::new();
-    for step in n..2 * n {
-        let t = step as f64 * h;
-        let (s, v) = (a * (w * t).sin(), a * w * (w * t).cos());
-        let mode = ball_mode(&fmu);
-        let saved = fmu.get_state();
-        let e0 = events(&fmu);
-        assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v]), OK);
-        assert_eq!(fmu.step(t, h), OK);
-        let kind = match (events(&fmu) == e0, mode) {
-            (true, BallMode::Seated) => Kind::Seated,
-            (true, BallMode::Free) => Kind::Open,
-            (true, BallMode::AtStop) => Kind::AtStop,
-            (false, BallMode::Free) => Kind::Impact,
-            (false, _) => Kind::Release,
-        };
-        if events(&fmu) != e0 || step % every == 0 {
-            assert_eq!(fmu.set_state(saved), OK);
-            let (reference, ref_error, work, _) = dense_reference(&fmu, t, h, s, v);
-            let (m, fd) = mean_and_differences(&fmu, t, h, s, v);
-            // dFMean/ds = k + A dpm/ds (dFMean/dv = k h/2 + A dpm/dv) can cancel: relative to
-            // the larger of its two terms, as for dF/ds.
-            let scale = [
-                k.max((fd[0] - k).abs()),
-                (0.5 * k * h).max((fd[1] - 0.5 * k * h).abs()),
-            ];
-            let rel = [
-                (m[0] - reference).abs() / reference.abs(),
-                (m[1] - fd[0]).abs() / scale[0],
-                (m[2] - fd[1]).abs() / scale[1],
-                (h * m[0] * v - work).abs() / work.abs().max(1e-300),
-                ref_error / reference.abs(),
-            ];
-            match worst.iter_mut().find(|(kd, _, _)| *kd == kind) {
-                Some((_, count, wr)) => {
-                    *count += 1;
-                    for (wr, r) in wr.iter_mut().zip(&rel) {
-                        *wr = wr.max(*r);
-                    }
-                }
-                None => worst.push((kind, 1, rel)),
-            }
-        }
-        fmu.free_state(saved);
-    }
-    worst
+    let k = Params::default().spring_k;
+    worst_per_kind(a, f, h, every, |fmu, t, s, v| {
+        let (reference, ref_error, work, _) = dense_reference(fmu, t, h, s, v);
+        let (m, fd) = mean_and_differences(fmu, t, h, s, v);
+        // dFMean/ds = k + A dpm/ds (dFMean/dv = k h/2 + A dpm/dv) can cancel: relative to
+        // the larger of its two terms, as for dF/ds.
+        let scale = [
+            k.max((fd[0] - k).abs()),
+            (0.5 * k * h).max((fd[1] - 0.5 * k * h).abs()),
+        ];
+        [
+            (m[0] - reference).abs() / reference.abs(),
+            (m[1] - fd[0]).abs() / scale[0],
+            (m[2] - fd[1]).abs() / scale[1],
+            (h * m[0] * v - work).abs() / work.abs().max(1e-300),
+            ref_error / reference.abs(),
+        ]
+    })
 }
 
 fn assert_mean_within(

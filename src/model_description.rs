@@ -94,7 +94,7 @@ pub const UNITS: &[Unit] = &[
         &[DisplayUnit {
             name: "degC",
             factor: 1.0,
-            offset: -273.15,
+            offset: -crate::model::oil::CELSIUS,
         }],
     ),
     unit("N", 1, 1, -2, 0, &[]),

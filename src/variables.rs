@@ -591,5 +591,7 @@ impl Params {
 pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 
 /// FMI instantiation token (GUID). Change it whenever a value reference, a causality or a
-/// unit in this table changes, so that importers holding an old description are refused.
+/// unit in this table changes, so that importers holding an old description are refused;
+/// `tests/variable_table.rs` pins it to the table's structure and fails when one changes
+/// without the other.
 pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0005}";

@@ -4,14 +4,12 @@
 
 use crate::args::{ExperimentArgs, ModelArgs, NumericsArgs};
 use anyhow::{anyhow, bail, Context, Result};
+use hydraulic_tensioner::model::oil::CELSIUS;
 use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::param_file::{start_operating, ParamSet};
 use hydraulic_tensioner::rig::{self, RigSettings};
 use hydraulic_tensioner::simulation::check_operating;
 use std::path::{Path, PathBuf};
-
-/// Celsius to kelvin offset.
-pub const ZERO_CELSIUS: f64 = 273.15;
 
 /// Where the parameters came from.
 #[derive(Clone, Debug)]
@@ -56,7 +54,7 @@ pub fn model(a: &ModelArgs) -> Result<Model> {
         operating.temperature = t;
     }
     if let Some(c) = a.temperature_c {
-        operating.temperature = c + ZERO_CELSIUS;
+        operating.temperature = c + CELSIUS;
     }
     check_operating(&operating).map_err(|e| anyhow!("operating point: {}", e))?;
     Ok(Model {

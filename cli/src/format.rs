@@ -1,7 +1,7 @@
 //! Pure formatting shared by the commands: numbers, display units, text tables, the loop CSV
 //! and the JSON objects of one experiment. Nothing here does I/O.
 
-use crate::config::ZERO_CELSIUS;
+use hydraulic_tensioner::model::oil::CELSIUS;
 use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::model_description;
 use hydraulic_tensioner::rig::{LoopSample, RigResult, RigSettings};
@@ -324,7 +324,7 @@ pub fn describe_operating(op: &Operating, ambient_p: f64) -> String {
         "supply {} MPa abs ({} MPa gauge), oil {} degC",
         sig(op.supply_p * 1e-6, 4),
         sig((op.supply_p - ambient_p) * 1e-6, 4),
-        sig(op.temperature - ZERO_CELSIUS, 4)
+        sig(op.temperature - CELSIUS, 4)
     )
 }
 

@@ -189,7 +189,10 @@ fn conditions(run: &RigRun) -> String {
         "{}, gap {} mm, oil {} °C, air {} %",
         format::describe_excitation(&r.settings),
         sig(run.model.set.params.leakage_h * 1e3, 3),
-        sig(r.operating.temperature - config::ZERO_CELSIUS, 4),
+        sig(
+            r.operating.temperature - hydraulic_tensioner::model::oil::CELSIUS,
+            4
+        ),
         sig(run.model.set.params.oil_air_content * 100.0, 3)
     )
 }

@@ -12,8 +12,8 @@
 //! again; above `p_sat`, `e* = 0`). The supply's own free air `r_s` is left as it comes: its
 //! bubbles have already survived the supply gallery at the supply pressure.
 
-/// Temperature of the Bunsen coefficient's gas volumes (K).
-pub const BUNSEN_TEMPERATURE: f64 = 273.15;
+/// Temperature of the Bunsen coefficient's gas volumes (K): 0 degC.
+pub const BUNSEN_TEMPERATURE: f64 = super::oil::CELSIUS;
 
 /// Release and absorption of dissolved air at one oil temperature.
 #[derive(Clone, Copy, Debug, PartialEq)]

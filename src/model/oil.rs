@@ -1,7 +1,8 @@
 //! Oil properties: viscosity and density versus temperature, and the effective bulk modulus of
 //! the oil-air mixture versus pressure (paper Section 2.6, Eqs. (8)-(17)).
 
-/// Kelvin offset of the Celsius scale.
+/// Kelvin offset of the Celsius scale: the one definition (the CLI's degC flags, the display
+/// unit degC and the Bunsen coefficient's reference temperature use it).
 pub const CELSIUS: f64 = 273.15;
 
 /// Kinematic viscosity (m2/s) at `temperature` (K) on the ASTM D341 (Walther) line through

@@ -366,6 +366,7 @@ pub fn figure(outcomes: &[Outcome]) -> Figure {
                 series,
                 y_range: None,
                 legend,
+                x_log: false,
             }
         })
         .collect();

@@ -5,6 +5,8 @@
 //! without system fonts.
 
 use anyhow::{anyhow, bail, Result};
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -102,6 +104,8 @@ pub struct Panel {
     /// Fixed y range; default: the data's, padded.
     pub y_range: Option<(f64, f64)>,
     pub legend: Legend,
+    /// A logarithmic x axis (for values swept with `--log`); the x values must be positive.
+    pub x_log: bool,
 }
 
 /// Text sizes, margins and line patterns of a figure.
@@ -197,9 +201,15 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
-/// The colour series `i` gets by default, for matching a reference line to its curve.
+/// The colour series `i` gets by default, for matching a reference line to its curve: Tableau
+/// 10 for the first ten, then hues a golden angle apart (never a repeat).
 pub fn palette(i: usize) -> RGBColor {
-    PALETTE[i % PALETTE.len()]
+    if i < PALETTE.len() {
+        return PALETTE[i];
+    }
+    let hue = ((i - PALETTE.len()) as f64 * 0.618_033_988_75 + 0.05).fract();
+    let (r, g, b) = HSLColor(hue, 0.7, 0.42).rgb();
+    RGBColor(r, g, b)
 }
 
 /// Black, for reference values that belong to no one curve.
@@ -291,97 +301,130 @@ fn draw<DB: DrawingBackend>(
             Some((lo, hi)) => lo..hi,
             None => padded(points().map(|p| p.1)),
         };
-        let mut chart = ChartBuilder::on(area)
+        let mut builder = ChartBuilder::on(area);
+        builder
             .caption(&panel.title, (FAMILY, st.caption))
             .margin(st.margin)
             .x_label_area_size(st.label_areas.0)
-            .y_label_area_size(st.label_areas.1)
-            .build_cartesian_2d(x, y)?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .label_style((FAMILY, st.labels))
-            .axis_desc_style((FAMILY, st.axis))
-            .max_light_lines(4)
-            .light_line_style(st.grid)
-            .draw()?;
-        for (i, s) in panel.series.iter().enumerate() {
-            let color = s.color.unwrap_or_else(|| palette(i));
-            let label = s.label.as_deref();
-            match s.mark {
-                Mark::Points => {
-                    let drawn = chart
-                        .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
-                    if let Some(label) = label {
-                        drawn
-                            .label(label)
-                            .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
-                    }
-                }
-                Mark::Crosses => {
-                    let drawn = chart.draw_series(
-                        s.points
-                            .iter()
-                            .map(|&p| Cross::new(p, 6, color.stroke_width(2))),
-                    )?;
-                    if let Some(label) = label {
-                        drawn.label(label).legend(move |(x, y)| {
-                            Cross::new((x + 10, y), 6, color.stroke_width(2))
-                        });
-                    }
-                }
-                Mark::Dashed => {
-                    let [(dash, gap), (legend_dash, legend_gap)] = st.dashes;
-                    let drawn = chart.draw_series(DashedLineSeries::new(
-                        s.points.iter().copied(),
-                        dash,
-                        gap,
-                        color.stroke_width(2),
-                    ))?;
-                    if let Some(label) = label {
-                        drawn.label(label).legend(move |(x, y)| {
-                            DashedPathElement::new(
-                                vec![(x, y), (x + 20, y)],
-                                legend_dash,
-                                legend_gap,
-                                color.stroke_width(2),
-                            )
-                        });
-                    }
-                }
-                Mark::Line | Mark::LinePoints => {
-                    let drawn = chart.draw_series(LineSeries::new(
-                        s.points.iter().copied(),
-                        color.stroke_width(2),
-                    ))?;
-                    if let Some(label) = label {
-                        drawn.label(label).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                        });
-                    }
-                    if s.mark == Mark::LinePoints {
-                        chart.draw_series(
-                            s.points.iter().map(|&p| Circle::new(p, 3, color.filled())),
-                        )?;
-                    }
-                }
-            }
-        }
-        if panel.series.iter().any(|s| s.label.is_some()) {
-            chart
-                .configure_series_labels()
-                .position(match panel.legend {
-                    Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-                    Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
-                })
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(180, 180, 180))
-                .label_font((FAMILY, st.labels))
-                .draw()?;
+            .y_label_area_size(st.label_areas.1);
+        if panel.x_log {
+            // Padded by a factor, not a difference: the axis must stay positive.
+            let (lo, hi) = points()
+                .map(|p| p.0)
+                .filter(|&v| v > 0.0)
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                });
+            let (lo, hi) = if lo <= hi {
+                (lo / 1.15, hi * 1.15)
+            } else {
+                (1.0, 10.0)
+            };
+            let chart = builder.build_cartesian_2d((lo..hi).log_scale(), y)?;
+            // Fewer labels: a decade's crowd its upper end.
+            draw_panel(chart, panel, st, 5)?;
+        } else {
+            let chart = builder.build_cartesian_2d(x, y)?;
+            draw_panel(chart, panel, st, 10)?;
         }
     }
     root.present()
+}
+
+/// The mesh, the series and the legend of one panel on its axes (linear or logarithmic x).
+fn draw_panel<'a, DB: DrawingBackend + 'a, X>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
+    panel: &Panel,
+    st: &Style,
+    x_labels: usize,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_labels(x_labels)
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .label_style((FAMILY, st.labels))
+        .axis_desc_style((FAMILY, st.axis))
+        .max_light_lines(4)
+        .light_line_style(st.grid)
+        .draw()?;
+    for (i, s) in panel.series.iter().enumerate() {
+        let color = s.color.unwrap_or_else(|| palette(i));
+        let label = s.label.as_deref();
+        match s.mark {
+            Mark::Points => {
+                let drawn = chart
+                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
+                if let Some(label) = label {
+                    drawn
+                        .label(label)
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                }
+            }
+            Mark::Crosses => {
+                let drawn = chart.draw_series(
+                    s.points
+                        .iter()
+                        .map(|&p| Cross::new(p, 6, color.stroke_width(2))),
+                )?;
+                if let Some(label) = label {
+                    drawn
+                        .label(label)
+                        .legend(move |(x, y)| Cross::new((x + 10, y), 6, color.stroke_width(2)));
+                }
+            }
+            Mark::Dashed => {
+                let [(dash, gap), (legend_dash, legend_gap)] = st.dashes;
+                let drawn = chart.draw_series(DashedLineSeries::new(
+                    s.points.iter().copied(),
+                    dash,
+                    gap,
+                    color.stroke_width(2),
+                ))?;
+                if let Some(label) = label {
+                    drawn.label(label).legend(move |(x, y)| {
+                        DashedPathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            legend_dash,
+                            legend_gap,
+                            color.stroke_width(2),
+                        )
+                    });
+                }
+            }
+            Mark::Line | Mark::LinePoints => {
+                let drawn = chart.draw_series(LineSeries::new(
+                    s.points.iter().copied(),
+                    color.stroke_width(2),
+                ))?;
+                if let Some(label) = label {
+                    drawn.label(label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+                if s.mark == Mark::LinePoints {
+                    chart
+                        .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+                }
+            }
+        }
+    }
+    if panel.series.iter().any(|s| s.label.is_some()) {
+        chart
+            .configure_series_labels()
+            .position(match panel.legend {
+                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
+            })
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font((FAMILY, st.labels))
+            .draw()?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -406,6 +449,7 @@ mod tests {
             }],
             y_range: None,
             legend: Legend::UpperLeft,
+            x_log: false,
         })
     }
 
@@ -446,6 +490,7 @@ mod tests {
                 ],
                 y_range: Some((-1.0, 2.0)),
                 legend: Legend::UpperMiddle,
+                x_log: false,
             }],
             grid: (1, 1),
             size: (400, 300),
@@ -470,5 +515,32 @@ mod tests {
         let r = padded([2.0].into_iter());
         assert!(r.start < 2.0 && r.end > 2.0);
         assert_eq!(padded(std::iter::empty()), 0.0..1.0);
+    }
+
+    #[test]
+    fn forty_series_get_forty_colours() {
+        let colours: Vec<RGBColor> = (0..40).map(palette).collect();
+        for (i, a) in colours.iter().enumerate() {
+            assert!(colours[..i].iter().all(|b| b != a), "colour {} repeats", i);
+        }
+    }
+
+    #[test]
+    fn a_log_axis_spans_the_decades_of_its_values() {
+        let panel = Panel {
+            title: "log".into(),
+            series: vec![Series::line(
+                "peak",
+                vec![(10.0, 1.0), (100.0, 2.0), (400.0, 3.0)],
+                palette(0),
+            )],
+            x_log: true,
+            ..Panel::default()
+        };
+        let svg = String::from_utf8(render(&Figure::single(panel), Format::Svg).unwrap()).unwrap();
+        // Decade labels (each text element's content on a line of its own), and no 0.
+        let labels: Vec<&str> = svg.lines().map(str::trim).collect();
+        assert!(labels.contains(&"10.0") && labels.contains(&"100.0"));
+        assert!(!labels.contains(&"0.0"));
     }
 }

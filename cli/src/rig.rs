@@ -206,6 +206,7 @@ fn loop_figure(run: &RigRun) -> Figure {
         series: vec![loop_series(&run.result.loop_samples, None)],
         y_range: None,
         legend: Legend::UpperLeft,
+        x_log: false,
     })
 }
 
@@ -226,6 +227,7 @@ fn time_figure(run: &RigRun) -> Figure {
             series: vec![trace("chamber pressure", &|x| x.pressure * 1e-6)],
             y_range: None,
             legend: Legend::UpperMiddle,
+            x_log: false,
         },
         Panel {
             title: "Flows out of and into the chamber".into(),
@@ -237,6 +239,7 @@ fn time_figure(run: &RigRun) -> Figure {
             ],
             y_range: None,
             legend: Legend::UpperMiddle,
+            x_log: false,
         },
     ])
 }

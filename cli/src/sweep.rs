@@ -175,6 +175,8 @@ pub struct SweepRun {
     pub results: Vec<RigResult>,
     pub elapsed: Duration,
     pub threads: usize,
+    /// The values were spaced logarithmically (`--log`): plots draw them on a log axis.
+    pub log: bool,
 }
 
 /// Runs `tensioner sweep` up to its rendered output.
@@ -230,6 +232,7 @@ pub fn run(a: SweepArgs) -> Result<Output> {
         results,
         elapsed: start.elapsed(),
         threads: pool.current_num_threads(),
+        log: a.log,
     };
 
     let mut out = Output::text(if a.json {
@@ -426,6 +429,7 @@ fn loops_figure(run: &SweepRun) -> Figure {
             .collect(),
         y_range: None,
         legend: Legend::UpperLeft,
+        x_log: false,
     })
 }
 
@@ -457,6 +461,7 @@ fn peak_figure(run: &SweepRun) -> Figure {
         }],
         y_range: None,
         legend: Legend::UpperLeft,
+        x_log: run.log,
     })
 }
 

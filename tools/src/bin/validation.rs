@@ -498,6 +498,7 @@ fn write_figures(
             series,
             y_range: None,
             legend: Legend::UpperLeft,
+            x_log: false,
         });
     }
     let fig = Figure {
@@ -536,6 +537,7 @@ fn write_figures(
             series,
             y_range: None,
             legend: Legend::UpperMiddle,
+            x_log: false,
         });
     }
     let fig = Figure {
@@ -591,6 +593,7 @@ fn write_figures(
             ],
             y_range: Some((-50.0, 95.0)),
             legend: Legend::UpperLeft,
+            x_log: false,
         }],
         grid: (1, 1),
         size: (1000, 420),
@@ -674,6 +677,7 @@ fn write_figures(
                 series: force,
                 y_range: None,
                 legend: Legend::UpperLeft,
+                x_log: false,
             },
             Panel {
                 title: "Energy dissipated per cycle (loop area)".into(),
@@ -682,6 +686,7 @@ fn write_figures(
                 series: energy,
                 y_range: None,
                 legend: Legend::UpperLeft,
+                x_log: false,
             },
             Panel {
                 title: "Lowest chamber pressure of the cycle (refill)".into(),
@@ -690,6 +695,7 @@ fn write_figures(
                 series: pmin,
                 y_range: None,
                 legend: Legend::UpperLeft,
+                x_log: false,
             },
         ],
         grid: (3, 1),

@@ -1153,13 +1153,21 @@ fn drive_sine(fmu: &Fmu, a: f64, f: f64, h: f64, k0: usize, n: usize) {
     }
 }
 
-/// The step Jacobian of a step of `h` from `t` with inputs `(s, v)`, and the same by central
-/// differences with rollback; the instance is left after the nominal step.
-fn jacobian_and_differences(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> ([f64; 4], [f64; 4]) {
-    // 1 nm of stroke, and the velocity that moves the end of the step by as much.
+/// The step of `h` from `t` with inputs `(s + ds, v)`, `(s - ds, v)`, `(s, v + dv)` and
+/// `(s, v - dv)`, each from the same FMU state (rollback), read by `read` after it: 1 nm of
+/// stroke and the velocity that moves the end of the step by as much. The instance is left
+/// after the nominal step; returns the readings and `(ds, dv)`.
+fn perturbed_steps<const M: usize>(
+    fmu: &Fmu,
+    t: f64,
+    h: f64,
+    s: f64,
+    v: f64,
+    read: impl Fn(&Fmu) -> [f64; M],
+) -> ([[f64; M]; 4], (f64, f64)) {
     let (ds, dv) = (1e-9, 1e-9 / h);
     let saved = fmu.get_state();
-    let mut ends = [[0.0; 2]; 4];
+    let mut ends = [[0.0; M]; 4];
     for (end, (ps, pv)) in ends
         .iter_mut()
         .zip([(ds, 0.0), (-ds, 0.0), (0.0, dv), (0.0, -dv)])
@@ -1170,12 +1178,21 @@ fn jacobian_and_differences(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> ([f64;
             OK
         );
         assert_eq!(fmu.step(t, h), OK, "{}", fmu.last_text());
-        *end = [fmu.get(vr::PLUNGER_F), fmu.get(vr::CHAMBER_P)];
+        *end = read(fmu);
     }
     assert_eq!(fmu.set_state(saved), OK);
     assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v]), OK);
     assert_eq!(fmu.step(t, h), OK);
     fmu.free_state(saved);
+    (ends, (ds, dv))
+}
+
+/// The step Jacobian of a step of `h` from `t` with inputs `(s, v)`, and the same by central
+/// differences with rollback; the instance is left after the nominal step.
+fn jacobian_and_differences(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> ([f64; 4], [f64; 4]) {
+    let (ends, (ds, dv)) = perturbed_steps(fmu, t, h, s, v, |f| {
+        [f.get(vr::PLUNGER_F), f.get(vr::CHAMBER_P)]
+    });
     let fd = [
         (ends[0][0] - ends[1][0]) / (2.0 * ds),
         (ends[2][0] - ends[3][0]) / (2.0 * dv),
@@ -1457,28 +1474,10 @@ fn dense_reference(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> (f64, f64, f64,
 /// derivatives by central differences with rollback; the instance is left after the nominal
 /// step.
 fn mean_and_differences(fmu: &Fmu, t: f64, h: f64, s: f64, v: f64) -> ([f64; 3], [f64; 2]) {
-    let (ds, dv) = (1e-9, 1e-9 / h);
-    let saved = fmu.get_state();
-    let mut ends = [0.0; 4];
-    for (end, (ps, pv)) in ends
-        .iter_mut()
-        .zip([(ds, 0.0), (-ds, 0.0), (0.0, dv), (0.0, -dv)])
-    {
-        assert_eq!(fmu.set_state(saved), OK);
-        assert_eq!(
-            fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s + ps, v + pv]),
-            OK
-        );
-        assert_eq!(fmu.step(t, h), OK, "{}", fmu.last_text());
-        *end = fmu.get(vr::PLUNGER_FMEAN);
-    }
-    assert_eq!(fmu.set_state(saved), OK);
-    assert_eq!(fmu.set(&[vr::PLUNGER_S, vr::PLUNGER_V], &[s, v]), OK);
-    assert_eq!(fmu.step(t, h), OK);
-    fmu.free_state(saved);
+    let (ends, (ds, dv)) = perturbed_steps(fmu, t, h, s, v, |f| [f.get(vr::PLUNGER_FMEAN)]);
     let fd = [
-        (ends[0] - ends[1]) / (2.0 * ds),
-        (ends[2] - ends[3]) / (2.0 * dv),
+        (ends[0][0] - ends[1][0]) / (2.0 * ds),
+        (ends[2][0] - ends[3][0]) / (2.0 * dv),
     ];
     (mean_force(fmu), fd)
 }

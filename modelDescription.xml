@@ -2,7 +2,7 @@
 <fmiModelDescription
     fmiVersion="2.0"
     modelName="HydraulicTensioner"
-    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0005}"
+    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0006}"
     description="Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out"
     version="0.1.0"
     generationTool="hydraulic-tensioner 0.1.0 (src/model_description.rs)"
@@ -119,6 +119,15 @@
     <ScalarVariable name="oil.T" valueReference="4" description="Oil temperature" causality="input" variability="continuous">
       <Real unit="K" displayUnit="degC" start="373.15" min="223.15" max="473.15"/>
     </ScalarVariable>
+    <ScalarVariable name="plunger.FExt" valueReference="5" description="Force-driven only (plunger.forceDriven): the host&apos;s force on the plunger along plunger.s (pushing it into the housing positive), F of Eq. (1) with gravity F_g; over a communication step it follows plunger.FExt + dFExt/dt tau + plunger.dFExt_ds (s - s_k) + plunger.dFExt_dv (v - v_k), with dFExt/dt from fmi2SetRealInputDerivatives (0 if not set). Ignored while plunger.forceDriven is false" causality="input" variability="continuous">
+      <Real unit="N" start="0" min="-1000000" max="1000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.dFExt_ds" valueReference="6" description="Force-driven only: d plunger.FExt / d plunger.s of the host at the step&apos;s start (its linearisation: minus the stiffness the host puts on the plunger, e.g. -2e5 N/m for a taut chain span of that stiffness), so that the FMU&apos;s implicit step sees the host&apos;s spring; 0 holds plunger.FExt over the step (explicit coupling)" causality="input" variability="continuous">
+      <Real unit="N/m" displayUnit="N/mm" start="0" min="-1e10" max="1e10"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.dFExt_dv" valueReference="7" description="Force-driven only: d plunger.FExt / d plunger.v of the host at the step&apos;s start (minus the damping the host puts on the plunger)" causality="input" variability="continuous">
+      <Real unit="N.s/m" start="0" min="-1e8" max="1e8"/>
+    </ScalarVariable>
     <ScalarVariable name="plunger.F" valueReference="101" description="Force of the tensioner on the guide along the plunger axis, outward positive: spring plus (P_c - P_a) pi r^2, Eq. (1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
@@ -175,6 +184,15 @@
     </ScalarVariable>
     <ScalarVariable name="plunger.dFMean_dv" valueReference="126" description="d plunger.FMean / d plunger.v(t) of the last communication step, the inputs held as for plunger.FMean: spring.k h/2 plus the mean pressure&apos;s response. Before the first step, and while stepJacobian.enabled is false, 0" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s/m" displayUnit="N.s/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.stroke" valueReference="127" description="Plunger stroke the FMU computes with (compression positive): with plunger.forceDriven its own state, integrated from Eq. (1); otherwise plunger.s (at a step&apos;s end the held motion&apos;s end)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.velocity" valueReference="128" description="Plunger velocity the FMU computes with: with plunger.forceDriven its own state; otherwise plunger.v" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.FMax" valueReference="129" description="Largest plunger.F over the last communication step, at the integrator&apos;s own steps (which resolve the impacts of the plunger on its oil column a host&apos;s step may fall between). Before the first step plunger.F" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
     </ScalarVariable>
     <ScalarVariable name="plunger.r" valueReference="1001" description="Outer radius of the plunger: hydraulic area pi r^2 (Eq. (1)) and leakage circumference 2 pi r (Eq. (6))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.005" min="0" max="0.1"/>
@@ -296,52 +314,64 @@
     <ScalarVariable name="relief.conductance" valueReference="1062" description="Flow gain of the open relief valve above its cracking pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m3/(s.Pa)" start="1e-11" min="0" max="1e-6"/>
     </ScalarVariable>
+    <ScalarVariable name="plunger.forceDriven" valueReference="1080" description="Let the FMU move the plunger (true): it integrates Eq. (1) for the stroke with the mass plunger.m under the host&apos;s force plunger.FExt and returns the stroke as plunger.stroke; false: the host prescribes plunger.s and plunger.v and reads the force plunger.F. Structural: set before fmi2ExitInitializationMode" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="plunger.m" valueReference="1081" description="Mass moved with the plunger when plunger.forceDriven is true: m_p of Eq. (1) plus the host&apos;s inertia reduced to the plunger axis (arm, guide shoe) that the FMU should carry" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" displayUnit="g" start="0.01" min="0" max="1000"/>
+    </ScalarVariable>
     <ScalarVariable name="stepJacobian.enabled" valueReference="1070" description="Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv, plunger.dFMean_ds, plunger.dFMean_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU&apos;s switch for hosts that couple implicitly (it about doubles a communication step&apos;s cost)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="5"/> <!-- plunger.F -->
-      <Unknown index="6"/> <!-- chamber.p -->
-      <Unknown index="7"/> <!-- leakage.Q -->
-      <Unknown index="8"/> <!-- checkValve.Q -->
-      <Unknown index="9"/> <!-- checkValve.x -->
-      <Unknown index="10"/> <!-- checkValve.v -->
-      <Unknown index="11"/> <!-- relief.Q -->
-      <Unknown index="12"/> <!-- chamber.V -->
-      <Unknown index="13"/> <!-- oil.bulkModulus -->
-      <Unknown index="14"/> <!-- oil.mu -->
-      <Unknown index="15"/> <!-- oil.rho -->
-      <Unknown index="16"/> <!-- oil.freeAir -->
-      <Unknown index="17" dependencies=""/> <!-- plunger.dF_ds -->
-      <Unknown index="18" dependencies=""/> <!-- plunger.dF_dv -->
-      <Unknown index="19" dependencies=""/> <!-- chamber.dp_ds -->
-      <Unknown index="20" dependencies=""/> <!-- chamber.dp_dv -->
-      <Unknown index="21"/> <!-- plunger.FMean -->
-      <Unknown index="22" dependencies=""/> <!-- plunger.dFMean_ds -->
-      <Unknown index="23" dependencies=""/> <!-- plunger.dFMean_dv -->
+      <Unknown index="8"/> <!-- plunger.F -->
+      <Unknown index="9"/> <!-- chamber.p -->
+      <Unknown index="10"/> <!-- leakage.Q -->
+      <Unknown index="11"/> <!-- checkValve.Q -->
+      <Unknown index="12"/> <!-- checkValve.x -->
+      <Unknown index="13"/> <!-- checkValve.v -->
+      <Unknown index="14"/> <!-- relief.Q -->
+      <Unknown index="15"/> <!-- chamber.V -->
+      <Unknown index="16"/> <!-- oil.bulkModulus -->
+      <Unknown index="17"/> <!-- oil.mu -->
+      <Unknown index="18"/> <!-- oil.rho -->
+      <Unknown index="19"/> <!-- oil.freeAir -->
+      <Unknown index="20" dependencies=""/> <!-- plunger.dF_ds -->
+      <Unknown index="21" dependencies=""/> <!-- plunger.dF_dv -->
+      <Unknown index="22" dependencies=""/> <!-- chamber.dp_ds -->
+      <Unknown index="23" dependencies=""/> <!-- chamber.dp_dv -->
+      <Unknown index="24"/> <!-- plunger.FMean -->
+      <Unknown index="25" dependencies=""/> <!-- plunger.dFMean_ds -->
+      <Unknown index="26" dependencies=""/> <!-- plunger.dFMean_dv -->
+      <Unknown index="27"/> <!-- plunger.stroke -->
+      <Unknown index="28"/> <!-- plunger.velocity -->
+      <Unknown index="29"/> <!-- plunger.FMax -->
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/> <!-- plunger.F -->
-      <Unknown index="6"/> <!-- chamber.p -->
-      <Unknown index="7"/> <!-- leakage.Q -->
-      <Unknown index="8"/> <!-- checkValve.Q -->
-      <Unknown index="9"/> <!-- checkValve.x -->
-      <Unknown index="10"/> <!-- checkValve.v -->
-      <Unknown index="11"/> <!-- relief.Q -->
-      <Unknown index="12"/> <!-- chamber.V -->
-      <Unknown index="13"/> <!-- oil.bulkModulus -->
-      <Unknown index="14"/> <!-- oil.mu -->
-      <Unknown index="15"/> <!-- oil.rho -->
-      <Unknown index="16"/> <!-- oil.freeAir -->
-      <Unknown index="17"/> <!-- plunger.dF_ds -->
-      <Unknown index="18"/> <!-- plunger.dF_dv -->
-      <Unknown index="19"/> <!-- chamber.dp_ds -->
-      <Unknown index="20"/> <!-- chamber.dp_dv -->
-      <Unknown index="21"/> <!-- plunger.FMean -->
-      <Unknown index="22"/> <!-- plunger.dFMean_ds -->
-      <Unknown index="23"/> <!-- plunger.dFMean_dv -->
+      <Unknown index="8"/> <!-- plunger.F -->
+      <Unknown index="9"/> <!-- chamber.p -->
+      <Unknown index="10"/> <!-- leakage.Q -->
+      <Unknown index="11"/> <!-- checkValve.Q -->
+      <Unknown index="12"/> <!-- checkValve.x -->
+      <Unknown index="13"/> <!-- checkValve.v -->
+      <Unknown index="14"/> <!-- relief.Q -->
+      <Unknown index="15"/> <!-- chamber.V -->
+      <Unknown index="16"/> <!-- oil.bulkModulus -->
+      <Unknown index="17"/> <!-- oil.mu -->
+      <Unknown index="18"/> <!-- oil.rho -->
+      <Unknown index="19"/> <!-- oil.freeAir -->
+      <Unknown index="20"/> <!-- plunger.dF_ds -->
+      <Unknown index="21"/> <!-- plunger.dF_dv -->
+      <Unknown index="22"/> <!-- chamber.dp_ds -->
+      <Unknown index="23"/> <!-- chamber.dp_dv -->
+      <Unknown index="24"/> <!-- plunger.FMean -->
+      <Unknown index="25"/> <!-- plunger.dFMean_ds -->
+      <Unknown index="26"/> <!-- plunger.dFMean_dv -->
+      <Unknown index="27"/> <!-- plunger.stroke -->
+      <Unknown index="28"/> <!-- plunger.velocity -->
+      <Unknown index="29"/> <!-- plunger.FMax -->
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -14,10 +14,12 @@
 //! - [`param_file`]: parameter sets as JSON files keyed by the FMI names, generated and read.
 
 pub mod fmi2;
+pub mod force_driven;
 pub mod model;
 pub mod model_description;
 pub mod paper;
 pub mod param_file;
+pub mod plant;
 pub mod rig;
 pub mod simulation;
 pub mod solver;

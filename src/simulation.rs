@@ -68,6 +68,39 @@ pub fn check_operating(op: &Operating) -> Result<(), ParamError> {
     Ok(())
 }
 
+/// Moves `system` (built from `params`) and its record `current` to `operating`, checked;
+/// the coefficients are recomputed only when the temperature changed.
+pub(crate) fn change_operating(
+    params: &Params,
+    system: &mut Tensioner,
+    current: &mut Operating,
+    operating: Operating,
+) -> Result<(), ParamError> {
+    if operating == *current {
+        // Checked when it was set; an FMU hands the operating point over at every step.
+        return Ok(());
+    }
+    check_operating(&operating)?;
+    if operating.temperature != current.temperature {
+        system.coef = Coefficients::new(params, operating.temperature);
+    }
+    system.supply_p = operating.supply_p;
+    *current = operating;
+    Ok(())
+}
+
+/// Checks an integrator's relative tolerance.
+pub(crate) fn check_tolerance(rtol: f64) -> Result<(), ParamError> {
+    if rtol > 0.0 && rtol < 1.0 {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name: "tolerance".into(),
+            reason: format!("{} is outside (0, 1)", rtol),
+        })
+    }
+}
+
 impl Simulation {
     /// A tensioner at rest at time `t0`, integrated by RODAS4: chamber at supply pressure,
     /// ball seated.
@@ -121,12 +154,7 @@ impl<T: Tableau> Simulation<T> {
     ) -> Result<Self, ParamError> {
         params.validate()?;
         check_operating(&operating)?;
-        if !(rtol > 0.0 && rtol < 1.0) {
-            return Err(ParamError {
-                name: "tolerance".into(),
-                reason: format!("{} is outside (0, 1)", rtol),
-            });
-        }
+        check_tolerance(rtol)?;
         let system = Tensioner {
             coef: Coefficients::new(params, operating.temperature),
             excitation,
@@ -197,17 +225,12 @@ impl<T: Tableau> Simulation<T> {
     /// Changes supply pressure and temperature; coefficients are recomputed only when the
     /// temperature changed.
     pub fn set_operating(&mut self, operating: Operating) -> Result<(), ParamError> {
-        if operating == self.operating {
-            // Checked when it was set; an FMU hands the operating point over at every step.
-            return Ok(());
-        }
-        check_operating(&operating)?;
-        if operating.temperature != self.operating.temperature {
-            self.system.coef = Coefficients::new(&self.params, operating.temperature);
-        }
-        self.system.supply_p = operating.supply_p;
-        self.operating = operating;
-        Ok(())
+        change_operating(
+            &self.params,
+            &mut self.system,
+            &mut self.operating,
+            operating,
+        )
     }
 
     /// Changes the prescribed plunger motion from now on.
@@ -263,6 +286,11 @@ impl<T: Tableau> Simulation<T> {
     /// Integrates to `t_stop`.
     pub fn advance_to(&mut self, t_stop: f64) -> Result<(), SolverError> {
         self.solver.advance_to(&mut self.system, t_stop)
+    }
+
+    /// Force on the guide at the current time (N, outward positive).
+    pub fn force(&self) -> f64 {
+        self.system.force(self.solver.time(), self.solver.state())
     }
 
     /// Outputs at the current time.

@@ -296,6 +296,12 @@ parameters! {
     relief_conductance: 1062, "relief.conductance", Real, "m3/(s.Pa)", None, 1.0e-11, Range::NonNegative(1.0e-6),
         "Flow gain of the open relief valve above its cracking pressure",
         "Assumed example value (10 mm3/s per 0.001 MPa); used only with relief.enabled";
+    plunger_force_driven: 1080, "plunger.forceDriven", Boolean, "", None, 0.0, Range::Flag,
+        "Let the FMU move the plunger (true): it integrates Eq. (1) for the stroke with the mass plunger.m under the host's force plunger.FExt and returns the stroke as plunger.stroke; false: the host prescribes plunger.s and plunger.v and reads the force plunger.F. Structural: set before fmi2ExitInitializationMode",
+        "Off: the FMU's original, displacement-driven interface (docs/coupling.md, \"Force-driven\")";
+    plunger_m: 1081, "plunger.m", Real, "kg", Some("g"), 0.01, Range::Positive(1.0e3),
+        "Mass moved with the plunger when plunger.forceDriven is true: m_p of Eq. (1) plus the host's inertia reduced to the plunger axis (arm, guide shoe) that the FMU should carry",
+        "The plunger alone: a steel tube of Table 1's radii (5 and 4 mm) as long as the 30 mm leakage gap, 6.7 g, with its closed end, about 10 g (docs/parameters.md)";
     step_jacobian_enabled: 1070, "stepJacobian.enabled", Boolean, "", None, 0.0, Range::Flag,
         "Compute the step-Jacobian outputs (plunger.dF_ds, plunger.dF_dv, chamber.dp_ds, chamber.dp_dv, plunger.dFMean_ds, plunger.dFMean_dv) at each fmi2DoStep; they read 0 while false. Not physics: the FMU's switch for hosts that couple implicitly (it about doubles a communication step's cost)",
         "Off: a host that couples explicitly pays nothing for them (docs/solver.md)";
@@ -311,6 +317,12 @@ pub mod vr {
     pub const SUPPLY_P: u32 = 3;
     /// `oil.T`.
     pub const OIL_T: u32 = 4;
+    /// `plunger.FExt`.
+    pub const PLUNGER_FEXT: u32 = 5;
+    /// `plunger.dFExt_ds`.
+    pub const PLUNGER_DFEXT_DS: u32 = 6;
+    /// `plunger.dFExt_dv`.
+    pub const PLUNGER_DFEXT_DV: u32 = 7;
     /// `plunger.F`.
     pub const PLUNGER_F: u32 = 101;
     /// `chamber.p`.
@@ -349,6 +361,12 @@ pub mod vr {
     pub const PLUNGER_DFMEAN_DS: u32 = 125;
     /// `plunger.dFMean_dv`.
     pub const PLUNGER_DFMEAN_DV: u32 = 126;
+    /// `plunger.stroke`.
+    pub const PLUNGER_STROKE: u32 = 127;
+    /// `plunger.velocity`.
+    pub const PLUNGER_VELOCITY: u32 = 128;
+    /// `plunger.FMax`.
+    pub const PLUNGER_FMAX: u32 = 129;
 }
 
 // One argument per column of the table row: a struct literal would only repeat the names.
@@ -416,6 +434,15 @@ pub const INPUTS: &[Variable] = &[
     input("oil.T", vr::OIL_T, "K", Some("degC"), 373.15, Range::Closed(223.15, 473.15),
         "Oil temperature",
         "Feng, Yang, Wang, Section 3.2: 100 degC"),
+    input("plunger.FExt", vr::PLUNGER_FEXT, "N", None, 0.0, Range::Closed(-1.0e6, 1.0e6),
+        "Force-driven only (plunger.forceDriven): the host's force on the plunger along plunger.s (pushing it into the housing positive), F of Eq. (1) with gravity F_g; over a communication step it follows plunger.FExt + dFExt/dt tau + plunger.dFExt_ds (s - s_k) + plunger.dFExt_dv (v - v_k), with dFExt/dt from fmi2SetRealInputDerivatives (0 if not set). Ignored while plunger.forceDriven is false",
+        "No load"),
+    input("plunger.dFExt_ds", vr::PLUNGER_DFEXT_DS, "N/m", Some("N/mm"), 0.0, Range::Closed(-1.0e10, 1.0e10),
+        "Force-driven only: d plunger.FExt / d plunger.s of the host at the step's start (its linearisation: minus the stiffness the host puts on the plunger, e.g. -2e5 N/m for a taut chain span of that stiffness), so that the FMU's implicit step sees the host's spring; 0 holds plunger.FExt over the step (explicit coupling)",
+        "Held force"),
+    input("plunger.dFExt_dv", vr::PLUNGER_DFEXT_DV, "N.s/m", None, 0.0, Range::Closed(-1.0e8, 1.0e8),
+        "Force-driven only: d plunger.FExt / d plunger.v of the host at the step's start (minus the damping the host puts on the plunger)",
+        "Held force"),
 ];
 
 /// The output rows of the variable table.
@@ -458,6 +485,12 @@ pub const OUTPUTS: &[Variable] = &[
         "d plunger.FMean / d plunger.s(t) of the last communication step, the inputs held as for plunger.FMean: spring.k plus the mean pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false"),
     output("plunger.dFMean_dv", vr::PLUNGER_DFMEAN_DV, "N.s/m", Some("N.s/mm"),
         "d plunger.FMean / d plunger.v(t) of the last communication step, the inputs held as for plunger.FMean: spring.k h/2 plus the mean pressure's response. Before the first step, and while stepJacobian.enabled is false, 0"),
+    output("plunger.stroke", vr::PLUNGER_STROKE, "m", Some("mm"),
+        "Plunger stroke the FMU computes with (compression positive): with plunger.forceDriven its own state, integrated from Eq. (1); otherwise plunger.s (at a step's end the held motion's end)"),
+    output("plunger.velocity", vr::PLUNGER_VELOCITY, "m/s", None,
+        "Plunger velocity the FMU computes with: with plunger.forceDriven its own state; otherwise plunger.v"),
+    output("plunger.FMax", vr::PLUNGER_FMAX, "N", None,
+        "Largest plunger.F over the last communication step, at the integrator's own steps (which resolve the impacts of the plunger on its oil column a host's step may fall between). Before the first step plunger.F"),
 ];
 
 /// The outputs that describe the last communication step rather than the current time: the
@@ -594,4 +627,4 @@ pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 /// unit in this table changes, so that importers holding an old description are refused;
 /// `tests/variable_table.rs` pins it to the table's structure and fails when one changes
 /// without the other.
-pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0005}";
+pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0006}";

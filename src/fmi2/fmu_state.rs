@@ -1,7 +1,7 @@
 //! FMU states: saved, restored, serialized.
 //!
 //! In memory an FMU state is a boxed clone of the instance's [`Core`] (parameters, inputs,
-//! time, and the [`Simulation`] with the integrator's internals: proposed step size,
+//! time, and the [`Plant`] with the integrator's internals: proposed step size,
 //! continuous extension, statistics), so restoring it and repeating a step reproduces the
 //! outputs bit for bit. The logger is not part of it: a state can be restored into any
 //! instance of this FMU.
@@ -13,7 +13,7 @@
 //! | 0..8 | [`MAGIC`] |
 //! | 8..12 | [`FORMAT_VERSION`], u32 little-endian |
 //! | 12..20 | length `n` of the payload, u64 little-endian |
-//! | 20..20+n | payload: JSON of the core (with the model's GUID and a [`SimulationState`]) |
+//! | 20..20+n | payload: JSON of the core (with the model's GUID and a [`PlantState`]) |
 //!
 //! Wrong magic, version, length, GUID or content is an error naming what is wrong. JSON
 //! numbers are written shortest-round-trip and read back exactly (serde_json's
@@ -22,7 +22,7 @@
 use super::instance::{Core, Experiment, Inputs, StepJacobian};
 use super::state::State;
 use crate::model::Outputs;
-use crate::simulation::{Simulation, SimulationState};
+use crate::plant::{Plant, PlantState};
 use crate::variables::{self, Params, GUID};
 use serde::{Deserialize, Serialize};
 
@@ -33,7 +33,9 @@ pub const MAGIC: [u8; 8] = *b"HTFMUST\0";
 /// 3: the continuous extension has a third coefficient (zero for RODAS4; RODAS5 uses it).
 /// 4: the last communication step's Jacobian (the outputs `plunger.dF_ds` ...).
 /// 5: the last step's mean force `plunger.FMean` and its derivatives (in the Jacobian).
-pub const FORMAT_VERSION: u32 = 5;
+/// 6: the force-driven plunger (`plunger.forceDriven`): the simulation is a [`PlantState`],
+/// the inputs one array in the table's order, the rate of `plunger.FExt` and `plunger.FMax`.
+pub const FORMAT_VERSION: u32 = 6;
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 20;
 
@@ -75,12 +77,14 @@ struct Payload {
     params: Params,
     inputs: Inputs,
     acceleration: Option<f64>,
+    f_ext_rate: Option<f64>,
     experiment: Experiment,
     time: f64,
     steps: u64,
-    simulation: Option<SimulationState>,
+    simulation: Option<PlantState>,
     jacobian: Option<StepJacobian>,
     f_mean: Option<f64>,
+    f_max: Option<f64>,
 }
 
 /// The serialized bytes of `state`.
@@ -92,12 +96,14 @@ pub fn serialize(state: &FmuState) -> Result<Vec<u8>, String> {
         params: core.params.clone(),
         inputs: core.inputs,
         acceleration: core.acceleration,
+        f_ext_rate: core.f_ext_rate,
         experiment: core.experiment,
         time: core.time,
         steps: core.steps,
-        simulation: core.simulation.as_ref().map(Simulation::state),
+        simulation: core.simulation.as_ref().map(Plant::state),
         jacobian: core.jacobian,
         f_mean: core.f_mean,
+        f_max: core.f_max,
     };
     let json = serde_json::to_vec(&payload)
         .map_err(|e| format!("cannot serialize the FMU state: {}", e))?;
@@ -189,6 +195,8 @@ fn core_from(p: Payload) -> Result<Core, String> {
         && e.tolerance > 0.0
         && e.tolerance < 1.0
         && p.acceleration.map_or(true, f64::is_finite)
+        && p.f_ext_rate.map_or(true, f64::is_finite)
+        && p.f_max.map_or(true, f64::is_finite)
         && p.jacobian.map_or(true, |j| j.is_finite())
         && p.f_mean.map_or(true, f64::is_finite);
     if !finite {
@@ -198,10 +206,16 @@ fn core_from(p: Payload) -> Result<Core, String> {
     }
     let simulation = match (running, p.simulation) {
         (true, Some(s)) => {
-            let sim = Simulation::from_state(s).map_err(|e| invalid(e.to_string()))?;
+            let sim = Plant::from_state(s).map_err(|e| invalid(e.to_string()))?;
             if *sim.params() != p.params {
                 return Err(invalid(
                     "the simulation's parameters differ from the instance's".into(),
+                ));
+            }
+            let force_driven = matches!(sim, Plant::ForceDriven(_));
+            if force_driven != Params::flag(p.params.plunger_force_driven) {
+                return Err(invalid(
+                    "the simulation's interface (prescribed or force-driven) differs from plunger.forceDriven".into(),
                 ));
             }
             if sim.time() != p.time {
@@ -227,6 +241,7 @@ fn core_from(p: Payload) -> Result<Core, String> {
         params: p.params,
         inputs: p.inputs,
         acceleration: p.acceleration,
+        f_ext_rate: p.f_ext_rate,
         experiment: p.experiment,
         time: p.time,
         steps: p.steps,
@@ -234,5 +249,6 @@ fn core_from(p: Payload) -> Result<Core, String> {
         outputs: None::<Outputs>,
         jacobian: p.jacobian,
         f_mean: p.f_mean,
+        f_max: p.f_max,
     })
 }

@@ -29,10 +29,13 @@
 use super::logging::Logger;
 use super::state::{self, State};
 use super::types::{fmi2Boolean, fmi2False, fmi2Status, fmi2True};
+use crate::force_driven::ForceDrivenSimulation;
+use crate::model::plunger_motion::HostForce;
 use crate::model::tensioner::{N, Z};
 use crate::model::validity::Validity;
 use crate::model::{chamber, plunger, BallMode, Excitation, Operating, Outputs};
 use crate::model_description::DEFAULT_TOLERANCE;
+use crate::plant::Plant;
 use crate::simulation::Simulation;
 use crate::solver::{Sensitivity, StepOutcome};
 use crate::variables::{self, vr, Causality, Params, VarType, Variable};
@@ -52,62 +55,119 @@ pub fn is_close(a: f64, b: f64) -> bool {
     d <= TIME_ABSOLUTE_TOLERANCE || d <= TIME_RELATIVE_TOLERANCE * a.abs().max(b.abs())
 }
 
-/// The inputs as last set (or as extrapolated to the end of the last step).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
-    /// `plunger.s` (m).
-    pub s: f64,
-    /// `plunger.v` (m/s).
-    pub v: f64,
-    /// `supply.p` (Pa).
-    pub supply_p: f64,
-    /// `oil.T` (K).
-    pub temperature: f64,
+/// Number of inputs: the rows of [`variables::INPUTS`].
+pub const INPUT_COUNT: usize = variables::INPUTS.len();
+
+/// Position of input `r` in [`variables::INPUTS`] (a compile-time error if it is not one).
+const fn input_index(r: u32) -> usize {
+    let mut i = 0;
+    while i < INPUT_COUNT {
+        if variables::INPUTS[i].vr == r {
+            return i;
+        }
+        i += 1;
+    }
+    panic!("not an input of the variable table")
 }
 
-fn start_of(vr: u32) -> f64 {
-    variables::by_vr(vr).and_then(|v| v.start).unwrap_or(0.0)
+const S: usize = input_index(vr::PLUNGER_S);
+const V: usize = input_index(vr::PLUNGER_V);
+const SUPPLY_P: usize = input_index(vr::SUPPLY_P);
+const OIL_T: usize = input_index(vr::OIL_T);
+const FEXT: usize = input_index(vr::PLUNGER_FEXT);
+const DFEXT_DS: usize = input_index(vr::PLUNGER_DFEXT_DS);
+const DFEXT_DV: usize = input_index(vr::PLUNGER_DFEXT_DV);
+
+/// The inputs as last set (or as extrapolated to the end of the last step), one value per
+/// row of [`variables::INPUTS`], in its order: the table is the only map from value
+/// references to inputs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    values: [f64; INPUT_COUNT],
 }
 
 impl Inputs {
     /// The start values of the variable table.
     pub fn start() -> Self {
-        Inputs {
-            s: start_of(vr::PLUNGER_S),
-            v: start_of(vr::PLUNGER_V),
-            supply_p: start_of(vr::SUPPLY_P),
-            temperature: start_of(vr::OIL_T),
+        let mut values = [0.0; INPUT_COUNT];
+        for (value, var) in values.iter_mut().zip(variables::INPUTS) {
+            *value = var.start.unwrap_or(0.0);
         }
+        Inputs { values }
     }
 
     /// The input with value reference `r`.
     pub fn get(&self, r: u32) -> Option<f64> {
-        Some(match r {
-            vr::PLUNGER_S => self.s,
-            vr::PLUNGER_V => self.v,
-            vr::SUPPLY_P => self.supply_p,
-            vr::OIL_T => self.temperature,
-            _ => return None,
-        })
+        variables::INPUTS
+            .iter()
+            .position(|var| var.vr == r)
+            .map(|i| self.values[i])
     }
 
     fn slot(&mut self, r: u32) -> Option<&mut f64> {
-        Some(match r {
-            vr::PLUNGER_S => &mut self.s,
-            vr::PLUNGER_V => &mut self.v,
-            vr::SUPPLY_P => &mut self.supply_p,
-            vr::OIL_T => &mut self.temperature,
-            _ => return None,
-        })
+        let i = variables::INPUTS.iter().position(|var| var.vr == r)?;
+        Some(&mut self.values[i])
+    }
+
+    /// `plunger.s` (m).
+    pub fn s(&self) -> f64 {
+        self.values[S]
+    }
+
+    /// `plunger.v` (m/s).
+    pub fn v(&self) -> f64 {
+        self.values[V]
+    }
+
+    /// Sets `plunger.s` and `plunger.v` (the motion at a step's end).
+    fn set_motion(&mut self, s: f64, v: f64) {
+        self.values[S] = s;
+        self.values[V] = v;
     }
 
     /// Supply pressure and temperature.
     pub fn operating(&self) -> Operating {
         Operating {
-            supply_p: self.supply_p,
-            temperature: self.temperature,
+            supply_p: self.values[SUPPLY_P],
+            temperature: self.values[OIL_T],
         }
     }
+
+    /// The host's force over a step from `t0` at stroke `s0`, velocity `v0`, its time rate
+    /// `rate` (force-driven mode).
+    fn host_force(&self, t0: f64, s0: f64, v0: f64, rate: f64) -> HostForce {
+        HostForce {
+            t0,
+            s0,
+            v0,
+            f0: self.values[FEXT],
+            df_dt: rate,
+            df_ds: self.values[DFEXT_DS],
+            df_dv: self.values[DFEXT_DV],
+        }
+    }
+}
+
+/// The output `r` of `o`, if it is one of the outputs at a time (the map from value
+/// references to the model's outputs; the model knows no value references).
+fn output_of(o: &Outputs, r: u32) -> Option<f64> {
+    Some(match r {
+        vr::PLUNGER_F => o.force,
+        vr::CHAMBER_P => o.pressure,
+        vr::LEAKAGE_Q => o.leakage_flow,
+        vr::CHECK_VALVE_Q => o.check_valve_flow,
+        vr::CHECK_VALVE_X => o.ball_lift,
+        vr::CHECK_VALVE_V => o.ball_velocity,
+        vr::RELIEF_Q => o.relief_flow,
+        vr::CHAMBER_V => o.volume,
+        vr::OIL_BULK_MODULUS => o.bulk_modulus,
+        vr::OIL_MU => o.mu,
+        vr::OIL_RHO => o.rho,
+        vr::OIL_FREE_AIR => o.free_air,
+        vr::PLUNGER_STROKE => o.stroke,
+        vr::PLUNGER_VELOCITY => o.velocity,
+        _ => return None,
+    })
 }
 
 /// The Jacobian of the last communication step from `t` to `t + h` with respect to the
@@ -230,6 +290,8 @@ pub struct Core {
     pub inputs: Inputs,
     /// `d(plunger.v)/dt` for the coming step, from `fmi2SetRealInputDerivatives`.
     pub acceleration: Option<f64>,
+    /// `d(plunger.FExt)/dt` for the coming step, from `fmi2SetRealInputDerivatives`.
+    pub f_ext_rate: Option<f64>,
     /// Experiment setup.
     pub experiment: Experiment,
     /// Current communication point (s).
@@ -237,7 +299,7 @@ pub struct Core {
     /// Communication steps completed.
     pub steps: u64,
     /// Model and integrator, from `fmi2ExitInitializationMode` on.
-    pub simulation: Option<Simulation>,
+    pub simulation: Option<Plant>,
     /// Outputs at `time` with the current inputs; `None` when stale.
     pub outputs: Option<Outputs>,
     /// Jacobian of the last communication step; `None` before the first.
@@ -245,6 +307,9 @@ pub struct Core {
     /// `plunger.FMean`, the mean force over the last communication step; `None` before the
     /// first (it then reads `plunger.F`).
     pub f_mean: Option<f64>,
+    /// `plunger.FMax`, the largest force over the last communication step; `None` before the
+    /// first.
+    pub f_max: Option<f64>,
 }
 
 impl Default for Core {
@@ -255,6 +320,7 @@ impl Default for Core {
             params: Params::default(),
             inputs: Inputs::start(),
             acceleration: None,
+            f_ext_rate: None,
             experiment: Experiment::default(),
             time: 0.0,
             steps: 0,
@@ -262,6 +328,7 @@ impl Default for Core {
             outputs: None,
             jacobian: None,
             f_mean: None,
+            f_max: None,
         }
     }
 }
@@ -291,11 +358,11 @@ fn coupling_hint(params: &Params, o: &Outputs) -> String {
 /// or the velocity leave their input ranges (the values at the step's end become the inputs,
 /// and an FMU state holding them must deserialize again).
 fn check_motion(params: &Params, inputs: &Inputs, a0: f64, h: f64) -> Result<(), String> {
-    let s_at = |tau: f64| inputs.s + tau * (inputs.v + 0.5 * a0 * tau);
-    let mut s_max = inputs.s.max(s_at(h));
-    let mut s_min = inputs.s.min(s_at(h));
+    let s_at = |tau: f64| inputs.s() + tau * (inputs.v() + 0.5 * a0 * tau);
+    let mut s_max = inputs.s().max(s_at(h));
+    let mut s_min = inputs.s().min(s_at(h));
     if a0 != 0.0 {
-        let vertex = -inputs.v / a0;
+        let vertex = -inputs.v() / a0;
         if vertex > 0.0 && vertex < h {
             s_max = s_max.max(s_at(vertex));
             s_min = s_min.min(s_at(vertex));
@@ -304,14 +371,15 @@ fn check_motion(params: &Params, inputs: &Inputs, a0: f64, h: f64) -> Result<(),
     let held = || {
         format!(
             "over this step the held motion (plunger.v = {} m/s, acceleration {} m/s2) reaches",
-            inputs.v, a0
+            inputs.v(),
+            a0
         )
     };
     chamber::check_stroke(params, s_max).map_err(|e| format!("{} {}", held(), e))?;
     for (r, value) in [
         (vr::PLUNGER_S, s_min),
         (vr::PLUNGER_S, s_max),
-        (vr::PLUNGER_V, inputs.v + a0 * h),
+        (vr::PLUNGER_V, inputs.v() + a0 * h),
     ] {
         if let Some(var) = variables::by_vr(r) {
             var.range
@@ -322,39 +390,62 @@ fn check_motion(params: &Params, inputs: &Inputs, a0: f64, h: f64) -> Result<(),
     Ok(())
 }
 
-/// Hands the inputs to `sim`: the motion from its current time on, and the operating point.
-fn apply_inputs(sim: &mut Simulation, inputs: &Inputs, a0: f64) -> Result<Excitation, String> {
-    sim.set_operating(inputs.operating())
+/// Hands the inputs to `plant` for the coming step: the operating point, and the motion
+/// (prescribed) or the host's force (force-driven) from its current time on, the latter with
+/// the time rate `f_rate` of `plunger.FExt`.
+fn apply_inputs(
+    plant: &mut Plant,
+    inputs: &Inputs,
+    a0: f64,
+    f_rate: f64,
+) -> Result<Option<Excitation>, String> {
+    plant
+        .set_operating(inputs.operating())
         .map_err(|e| e.to_string())?;
-    let excitation = Excitation::Polynomial {
-        t0: sim.time(),
-        s0: inputs.s,
-        v0: inputs.v,
-        a0,
-    };
-    sim.set_excitation(excitation);
-    Ok(excitation)
+    Ok(match plant {
+        Plant::Prescribed(sim) => {
+            let excitation = Excitation::Polynomial {
+                t0: sim.time(),
+                s0: inputs.s(),
+                v0: inputs.v(),
+                a0,
+            };
+            sim.set_excitation(excitation);
+            Some(excitation)
+        }
+        Plant::ForceDriven(sim) => {
+            let host = inputs.host_force(sim.time(), sim.stroke(), sim.velocity(), f_rate);
+            sim.set_host_force(host);
+            None
+        }
+    })
 }
 
 /// The start state from the current parameters and inputs.
-fn start_simulation(core: &Core) -> Result<Simulation, String> {
-    chamber::check_stroke(&core.params, core.inputs.s)?;
+fn start_simulation(core: &Core) -> Result<Plant, String> {
+    let params = &core.params;
+    chamber::check_stroke(params, core.inputs.s())?;
     let t0 = core.experiment.start_time;
+    let (s0, v0) = (core.inputs.s(), core.inputs.v());
+    let operating = core.inputs.operating();
+    let tolerance = core.experiment.tolerance;
+    if Params::flag(params.plunger_force_driven) {
+        if Params::flag(params.step_jacobian_enabled) {
+            return Err("stepJacobian.enabled and plunger.forceDriven are both true: the step Jacobian describes the response to a prescribed stroke, which a force-driven plunger does not have; a force-driven host gives its own linearisation in plunger.dFExt_ds and plunger.dFExt_dv instead".into());
+        }
+        let sim = ForceDrivenSimulation::new(params, operating, s0, v0, t0, tolerance)
+            .map_err(|e| e.to_string())?;
+        return Ok(Plant::ForceDriven(sim));
+    }
     let excitation = Excitation::Polynomial {
         t0,
-        s0: core.inputs.s,
-        v0: core.inputs.v,
+        s0,
+        v0,
         a0: 0.0,
     };
-    let sim = Simulation::new(
-        &core.params,
-        core.inputs.operating(),
-        excitation,
-        t0,
-        core.experiment.tolerance,
-    )
-    .map_err(|e| e.to_string())?;
-    Ok(sim)
+    let sim =
+        Simulation::new(params, operating, excitation, t0, tolerance).map_err(|e| e.to_string())?;
+    Ok(Plant::Prescribed(sim))
 }
 
 fn unknown(r: u32) -> String {
@@ -400,7 +491,7 @@ pub struct Instance {
 impl Instance {
     /// The integrator's work so far (`None` before initialization).
     pub fn integrator_stats(&self) -> Option<crate::solver::Stats> {
-        self.core.simulation.as_ref().map(Simulation::stats)
+        self.core.simulation.as_ref().map(Plant::stats)
     }
 
     /// A new instance in state `instantiated` with the start values.
@@ -477,7 +568,9 @@ impl Instance {
         self.core.simulation = Some(sim);
         self.core.jacobian = None;
         self.core.f_mean = None;
+        self.core.f_max = None;
         self.core.acceleration = None;
+        self.core.f_ext_rate = None;
         self.core.state = State::StepComplete;
         self.logger
             .event(|| format!("initialized at t = {} s", self.core.time));
@@ -510,9 +603,10 @@ impl Instance {
             return Ok(o);
         }
         let a0 = self.core.acceleration.unwrap_or(0.0);
+        let f_rate = self.core.f_ext_rate.unwrap_or(0.0);
         let outputs = match self.core.simulation.as_mut() {
             Some(sim) => {
-                apply_inputs(sim, &self.core.inputs, a0)?;
+                apply_inputs(sim, &self.core.inputs, a0, f_rate)?;
                 sim.outputs()
             }
             None => start_simulation(&self.core)?.outputs(),
@@ -539,15 +633,19 @@ impl Instance {
                 };
                 j.by_vr(r)
                     .ok_or_else(|| format!("output {} has no value", r))?
-            } else if r == vr::PLUNGER_FMEAN {
-                match self.core.f_mean {
+            } else if r == vr::PLUNGER_FMEAN || r == vr::PLUNGER_FMAX {
+                let last_step = if r == vr::PLUNGER_FMEAN {
+                    self.core.f_mean
+                } else {
+                    self.core.f_max
+                };
+                match last_step {
                     Some(f) => f,
                     // Before the first step: a step of zero length.
                     None => self.outputs()?.force,
                 }
             } else if variables::OUTPUTS.iter().any(|v| v.vr == r) {
-                self.outputs()?
-                    .by_vr(r)
+                output_of(&self.outputs()?, r)
                     .ok_or_else(|| format!("output {} has no value", r))?
             } else {
                 return Err(unknown(r));
@@ -606,11 +704,24 @@ impl Instance {
     /// other variables and before initialization, when no host is stepping it yet).
     fn motion_hint(&self, r: u32) -> String {
         match &self.core.simulation {
-            Some(sim) if r == vr::PLUNGER_S || r == vr::PLUNGER_V => {
+            Some(Plant::Prescribed(sim)) if r == vr::PLUNGER_S || r == vr::PLUNGER_V => {
                 coupling_hint(&self.core.params, &sim.outputs())
             }
             _ => String::new(),
         }
+    }
+
+    /// In force-driven mode the stroke and velocity are the FMU's states once it runs: a host
+    /// setting them has mistaken the interface.
+    fn motion_settable(&self, var: &Variable) -> Result<(), String> {
+        let running = matches!(self.core.simulation, Some(Plant::ForceDriven(_)));
+        if running && (var.vr == vr::PLUNGER_S || var.vr == vr::PLUNGER_V) {
+            return Err(format!(
+                "{} cannot be set while the FMU moves the plunger (plunger.forceDriven = true): it is the FMU's state, set only as the start value before fmi2ExitInitializationMode; read plunger.stroke and plunger.velocity, drive the plunger with plunger.FExt",
+                var.name
+            ));
+        }
+        Ok(())
     }
 
     /// `fmi2SetReal`: Real parameters (before the run) and inputs, each range-checked; all
@@ -633,6 +744,7 @@ impl Instance {
                         .map_err(|e| e.to_string())?;
                 }
                 Causality::Input => {
+                    self.motion_settable(var)?;
                     var.range.check(value).map_err(|reason| {
                         format!("{}: {}{}", var.name, reason, self.motion_hint(r))
                     })?;
@@ -645,7 +757,7 @@ impl Instance {
             }
         }
         if stroke_set {
-            chamber::check_stroke(new_params.as_ref().unwrap_or(&self.core.params), inputs.s)
+            chamber::check_stroke(new_params.as_ref().unwrap_or(&self.core.params), inputs.s())
                 .map_err(|e| format!("{}{}", e, self.motion_hint(vr::PLUNGER_S)))?;
         }
         self.commit(new_params, inputs);
@@ -681,6 +793,7 @@ impl Instance {
         values: &[f64],
     ) -> Result<fmi2Status, String> {
         let mut acceleration = self.core.acceleration;
+        let mut f_ext_rate = self.core.f_ext_rate;
         let mut warnings: Vec<String> = Vec::new();
         for ((&r, &order), &value) in vrs.iter().zip(orders).zip(values) {
             let var = variables::by_vr(r).ok_or_else(|| unknown(r))?;
@@ -700,9 +813,10 @@ impl Instance {
                 ));
             }
             match (r, order) {
+                (vr::PLUNGER_FEXT, 1) => f_ext_rate = Some(value),
                 (vr::PLUNGER_V, 1) | (vr::PLUNGER_S, 2) => acceleration = Some(value),
                 (vr::PLUNGER_S, 1) => {
-                    let v = self.core.inputs.v;
+                    let v = self.core.inputs.v();
                     if !is_close_value(value, v) {
                         warnings.push(format!(
                             "d(plunger.s)/dt = {} ignored: the stroke follows plunger.v = {}",
@@ -711,13 +825,14 @@ impl Instance {
                     }
                 }
                 _ if value != 0.0 => warnings.push(format!(
-                    "derivative of order {} of {} ignored: only the acceleration of the plunger is used, other inputs are held over a step",
+                    "derivative of order {} of {} ignored: only the acceleration of the plunger and the rate of plunger.FExt are used, other inputs are held over a step",
                     order, var.name
                 )),
                 _ => {}
             }
         }
         self.core.acceleration = acceleration;
+        self.core.f_ext_rate = f_ext_rate;
         for w in &warnings {
             self.logger.status(
                 fmi2Status::fmi2Warning,
@@ -764,20 +879,26 @@ impl Instance {
             }
         }
         let a0 = self.core.acceleration.unwrap_or(0.0);
-        check_motion(&self.core.params, &self.core.inputs, a0, t_end - t)
-            .map_err(|e| format!("{}{}", e, self.motion_hint(vr::PLUNGER_S)))?;
-        let sim = self
+        let f_rate = self.core.f_ext_rate.unwrap_or(0.0);
+        if !matches!(self.core.simulation, Some(Plant::ForceDriven(_))) {
+            check_motion(&self.core.params, &self.core.inputs, a0, t_end - t)
+                .map_err(|e| format!("{}{}", e, self.motion_hint(vr::PLUNGER_S)))?;
+        }
+        let track = Params::flag(self.core.params.step_jacobian_enabled);
+        let plant = self
             .core
             .simulation
             .as_mut()
             .ok_or("no simulation (internal error: stepComplete without one)")?;
-        let excitation = apply_inputs(sim, &self.core.inputs, a0)?;
-        let mode_before = sim.ball_mode();
-        let events_before = sim.stats().events;
+        let excitation = apply_inputs(plant, &self.core.inputs, a0, f_rate)?;
+        let mode_before = plant.ball_mode();
+        let events_before = plant.stats().events;
         let mut sens = Sensitivity::zero();
         let mut q = 0.0;
-        let track = Params::flag(self.core.params.step_jacobian_enabled);
-        if let Err(e) = advance(sim, t_end, &mut q, track.then_some(&mut sens)) {
+        let mut f_max = plant.force();
+        let advanced = advance(plant, t_end, &mut q, track.then_some(&mut sens), &mut f_max)
+            .and_then(|()| check_force_driven_motion(plant));
+        if let Err(e) = advanced {
             self.core.state = State::StepFailed;
             self.core.outputs = None;
             return Err(format!(
@@ -785,40 +906,54 @@ impl Instance {
                 t, t_end, e
             ));
         }
-        let t_reached = sim.time();
-        let k = excitation.at(t_reached);
-        let outputs = sim.outputs();
-        let events = sim.stats().events - events_before;
-        let mode_after = sim.ball_mode();
+        let t_reached = plant.time();
+        let outputs = plant.outputs();
+        let events = plant.stats().events - events_before;
+        let mode_after = plant.ball_mode();
         let tau = t_reached - t;
-        // The mean force over the step from the integral q of the pressure over it.
-        let f_mean = sim.mean_force(t, tau, q);
-        // dp/du = p dz/du of the log-pressure state; the mean pressure's, (dq/du)/tau.
-        let p = outputs.pressure;
-        let jacobian = StepJacobian::of_step(
-            &self.core.params,
-            tau,
-            p * sens.s[(Z, 0)],
-            p * sens.s[(Z, 1)],
-            sens.dq[(0, 0)] / tau,
-            sens.dq[(0, 1)] / tau,
-        );
         let mut warnings = Vec::new();
-        let jacobian = if !track {
-            StepJacobian::OFF
-        } else if sens.valid && jacobian.is_finite() {
-            jacobian
-        } else {
-            warnings.push(
-                "the step Jacobian could not follow the step (a grazing check-ball event): its outputs hold only the spring's direct terms for this step".to_string(),
-            );
-            StepJacobian::of_step(&self.core.params, tau, 0.0, 0.0, 0.0, 0.0)
+        let (f_mean, jacobian) = match (&*plant, excitation) {
+            (Plant::Prescribed(sim), Some(excitation)) => {
+                let k = excitation.at(t_reached);
+                self.core.inputs.set_motion(k.s, k.v);
+                // The mean force over the step from the integral q of the pressure over it.
+                let f_mean = sim.mean_force(t, tau, q);
+                // dp/du = p dz/du of the log-pressure state; the mean pressure's, (dq/du)/tau.
+                let p = outputs.pressure;
+                let jacobian = StepJacobian::of_step(
+                    &self.core.params,
+                    tau,
+                    p * sens.s[(Z, 0)],
+                    p * sens.s[(Z, 1)],
+                    sens.dq[(0, 0)] / tau,
+                    sens.dq[(0, 1)] / tau,
+                );
+                let jacobian = if !track {
+                    StepJacobian::OFF
+                } else if sens.valid && jacobian.is_finite() {
+                    jacobian
+                } else {
+                    warnings.push(
+                        "the step Jacobian could not follow the step (a grazing check-ball event): its outputs hold only the spring's direct terms for this step".to_string(),
+                    );
+                    StepJacobian::of_step(&self.core.params, tau, 0.0, 0.0, 0.0, 0.0)
+                };
+                (f_mean, jacobian)
+            }
+            (Plant::ForceDriven(sim), _) => {
+                self.core.inputs.set_motion(sim.stroke(), sim.velocity());
+                // Here the quadrature's integrand is the force itself.
+                (q / tau, StepJacobian::OFF)
+            }
+            (Plant::Prescribed(_), None) => {
+                return Err("internal error: a prescribed motion without its excitation".into())
+            }
         };
         self.core.jacobian = Some(jacobian);
         self.core.f_mean = Some(f_mean);
-        self.core.inputs.s = k.s;
-        self.core.inputs.v = k.v;
+        self.core.f_max = Some(f_max);
         self.core.acceleration = None;
+        self.core.f_ext_rate = None;
         self.core.time = t_reached;
         self.core.steps += 1;
         self.core.outputs = Some(outputs);
@@ -835,7 +970,11 @@ impl Instance {
         }
         warnings.extend(
             self.validity
-                .check(&self.core.params, self.core.inputs.temperature, &outputs)
+                .check(
+                    &self.core.params,
+                    self.core.inputs.operating().temperature,
+                    &outputs,
+                )
                 .into_iter()
                 .map(|w| format!("{} (reported once)", w)),
         );
@@ -865,36 +1004,65 @@ impl Instance {
 /// a few at most. Deterministic, unlike a clock.
 pub const MAX_INTEGRATOR_STEPS_PER_DO_STEP: u64 = 500_000;
 
-/// Integrates `sim` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], adding the
-/// integral of the chamber pressure to `q` and carrying the state's sensitivity `sens` to the
-/// step's held stroke and velocity if there is one.
+/// Integrates `plant` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], adding to `q`
+/// the integral of the chamber pressure (prescribed motion) or of the force on the guide
+/// (force-driven), raising `f_max` to the largest force at the integrator's steps, and
+/// carrying the state's sensitivity `sens` to the step's held stroke and velocity if there is
+/// one (prescribed motion only).
 fn advance(
-    sim: &mut Simulation,
+    plant: &mut Plant,
     t_end: f64,
     q: &mut f64,
     mut sens: Option<&mut Sensitivity<N, 2>>,
+    f_max: &mut f64,
 ) -> Result<(), String> {
-    let work = |s: &Simulation| s.stats().steps + s.stats().rejected;
-    let start = work(sim);
-    while sim.time() < t_end {
-        let step = match sens.as_mut() {
-            Some(sens) => sim.step_with_sensitivity(t_end, q, sens),
-            None => sim.step_with_quadrature(t_end, q),
+    let work = |p: &Plant| p.stats().steps + p.stats().rejected;
+    let start = work(plant);
+    while plant.time() < t_end {
+        let step = match (&mut *plant, sens.as_mut()) {
+            (Plant::Prescribed(sim), Some(sens)) => sim.step_with_sensitivity(t_end, q, sens),
+            (Plant::Prescribed(sim), None) => sim.step_with_quadrature(t_end, q),
+            (Plant::ForceDriven(sim), _) => sim.step_with_quadrature(t_end, q),
         };
-        match step {
-            Ok(StepOutcome::StopReached) => break,
-            Ok(_) => {}
-            Err(e) => return Err(e.to_string()),
+        let outcome = step.map_err(|e| e.to_string())?;
+        *f_max = f_max.max(plant.force());
+        if outcome == StepOutcome::StopReached {
+            break;
         }
-        if work(sim) - start >= MAX_INTEGRATOR_STEPS_PER_DO_STEP {
+        if work(plant) - start >= MAX_INTEGRATOR_STEPS_PER_DO_STEP {
             return Err(format!(
                 "the communication step needs more than {} integrator steps (reached t = {} s); use shorter communication steps",
                 MAX_INTEGRATOR_STEPS_PER_DO_STEP,
-                sim.time()
+                plant.time()
             ));
         }
     }
     Ok(())
+}
+
+/// A force-driven plunger must stay where an FMU state can hold it: its stroke and velocity
+/// within the ranges of `plunger.s` and `plunger.v`, its chamber not crushed. Leaving them
+/// means the host's force has gone far beyond a tensioner's (a diverging host).
+fn check_force_driven_motion(plant: &Plant) -> Result<(), String> {
+    let sim = match plant {
+        Plant::ForceDriven(sim) => sim,
+        Plant::Prescribed(_) => return Ok(()),
+    };
+    let hint = "; the host's force (plunger.FExt) has driven the plunger out of a tensioner's working range: check its sign (positive pushes the plunger in) and magnitude, and the host's stability";
+    for (r, value) in [
+        (vr::PLUNGER_S, sim.stroke()),
+        (vr::PLUNGER_V, sim.velocity()),
+    ] {
+        if let Some(var) = variables::by_vr(r) {
+            var.range.check(value).map_err(|reason| {
+                format!(
+                    "the plunger left the range of {}: {}{}",
+                    var.name, reason, hint
+                )
+            })?;
+        }
+    }
+    chamber::check_stroke(sim.params(), sim.stroke()).map_err(|e| format!("{}{}", e, hint))
 }
 
 fn ball_name(mode: BallMode) -> &'static str {

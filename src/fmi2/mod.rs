@@ -36,3 +36,6 @@ pub mod types;
     )
 ))]
 mod tests;
+
+#[cfg(test)]
+mod force_driven_tests;

@@ -582,7 +582,7 @@ fn outputs_before_initialization_are_the_start_state() {
     let p = Params::default();
     let area = PI * p.plunger_r * p.plunger_r;
     let f = fmu.get(vr::PLUNGER_F);
-    let supply = Inputs::start().supply_p;
+    let supply = Inputs::start().operating().supply_p;
     let expected = p.spring_f0 + (supply - p.ambient_p) * area;
     assert!(
         (f - expected).abs() < 1e-9 * expected,

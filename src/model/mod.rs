@@ -11,6 +11,7 @@ pub mod force_boundary;
 pub mod leakage;
 pub mod oil;
 pub mod plunger;
+pub mod plunger_motion;
 pub mod relief;
 pub mod tensioner;
 pub mod validity;

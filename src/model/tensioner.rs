@@ -230,28 +230,6 @@ pub struct Outputs {
     pub velocity: f64,
 }
 
-impl Outputs {
-    /// The output with value reference `vr` (see [`crate::variables::OUTPUTS`]).
-    pub fn by_vr(&self, vr: u32) -> Option<f64> {
-        use crate::variables::vr as r;
-        Some(match vr {
-            r::PLUNGER_F => self.force,
-            r::CHAMBER_P => self.pressure,
-            r::LEAKAGE_Q => self.leakage_flow,
-            r::CHECK_VALVE_Q => self.check_valve_flow,
-            r::CHECK_VALVE_X => self.ball_lift,
-            r::CHECK_VALVE_V => self.ball_velocity,
-            r::RELIEF_Q => self.relief_flow,
-            r::CHAMBER_V => self.volume,
-            r::OIL_BULK_MODULUS => self.bulk_modulus,
-            r::OIL_MU => self.mu,
-            r::OIL_RHO => self.rho,
-            r::OIL_FREE_AIR => self.free_air,
-            _ => return None,
-        })
-    }
-}
-
 /// The tensioner system: coefficients, the prescribed motion, the supply pressure and the
 /// ball's mode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -411,11 +389,31 @@ impl Tensioner {
         }
     }
 
+    /// Force on the guide (N, outward positive) at `(t, y)`: [`Tensioner::outputs`]'s
+    /// `force` without the rest.
+    pub fn force(&self, t: f64, y: &State) -> f64 {
+        let c = &self.coef;
+        let s = self.excitation.at(t).s;
+        plunger::force(
+            c.spring_f0,
+            c.spring_k,
+            s,
+            c.area,
+            Self::pressure(y),
+            c.p_amb,
+        )
+    }
+
     /// Outputs at `(t, y)`.
     pub fn outputs(&self, t: f64, y: &State) -> Outputs {
+        self.outputs_in_motion(&self.excitation.at(t), y)
+    }
+
+    /// Outputs at state `y` with the plunger moving as `k`.
+    pub fn outputs_in_motion(&self, k: &Kinematics, y: &State) -> Outputs {
         let c = &self.coef;
         let f = self.flows(y);
-        let s = self.sample_with(&self.excitation.at(t), y, &f);
+        let s = self.sample_with(k, y, &f);
         Outputs {
             force: s.force,
             pressure: s.pressure,
@@ -443,8 +441,14 @@ impl Tensioner {
     /// The right-hand side and the chamber pressure it computed.
     #[inline(always)]
     fn rhs_and_pressure(&self, t: f64, y: &State) -> (State, f64) {
+        self.rhs_in_motion(&self.excitation.at(t), y)
+    }
+
+    /// The right-hand side and the chamber pressure with the plunger moving as `k` (only the
+    /// stroke and the velocity enter): for [`super::plunger_motion`], whose stroke is a state.
+    #[inline(always)]
+    pub(crate) fn rhs_in_motion(&self, k: &Kinematics, y: &State) -> (State, f64) {
         let c = &self.coef;
-        let k = self.excitation.at(t);
         let f = self.flows(y);
         let volume = chamber::volume(c.v0, c.area, k.s);
         let q = chamber::compression_flow(f.check_valve, f.leakage + f.relief, c.area, k.v);
@@ -636,8 +640,25 @@ impl Tensioner {
         t: f64,
         y: &State,
     ) -> (State, SMatrix<f64, N, N>, State, InputDerivatives<N, 2>) {
+        let held = match self.excitation {
+            Excitation::Polynomial { t0, .. } => Some(t - t0),
+            Excitation::Sine { .. } => None,
+        };
+        self.rhs_jacobian_in_motion::<INPUTS>(&self.excitation.at(t), held, y)
+    }
+
+    /// [`Tensioner::rhs_jacobian_inputs`] with the plunger moving as `k`; `held` is the time
+    /// `tau` since the start of a held polynomial motion (`None`: no held inputs, their columns
+    /// zero). With `held = Some(0.0)` the input columns are `df/ds` and `df/dv` at fixed `y`,
+    /// the blocks [`super::plunger_motion`] needs where stroke and velocity are states.
+    #[inline(always)]
+    pub(crate) fn rhs_jacobian_in_motion<const INPUTS: bool>(
+        &self,
+        k: &Kinematics,
+        held: Option<f64>,
+        y: &State,
+    ) -> (State, SMatrix<f64, N, N>, State, InputDerivatives<N, 2>) {
         let c = &self.coef;
-        let k = self.excitation.at(t);
         let f = self.flows(y);
         let volume = chamber::volume(c.v0, c.area, k.s);
         let inv_volume = 1.0 / volume;
@@ -703,8 +724,7 @@ impl Tensioner {
             fu_y: [SMatrix::<f64, N, N>::zeros(); 2],
         };
         if INPUTS {
-            if let Excitation::Polynomial { t0, .. } = self.excitation {
-                let tau = t - t0;
+            if let Some(tau) = held {
                 // At fixed y: df/ds (through 1/V), df/dv (through A v) and their rates.
                 let sv = c.area * inv_volume * inv_volume;
                 let air_out = -a.excess * inflow * a.vm;

@@ -76,7 +76,7 @@ from typing import Callable, Sequence
 __all__ = [
     "FmuStepError", "FmuPort", "default_fmu_path", "LinearisedForce", "linearised_force",
     "MassChainLoad", "StepResult", "Coupling", "Explicit", "Stabilised", "Iterated", "Fd3",
-    "Impulse",
+    "Impulse", "ForceDriven",
     "make_coupling", "COUPLINGS", "static_equilibrium",
 ]
 
@@ -336,6 +336,51 @@ class FmuPort:
         self.t = t + h
         return F
 
+    FORCE_DRIVEN = ("plunger.FExt", "plunger.dFExt_ds", "plunger.dFExt_dv")
+    FORCE_DRIVEN_OUT = ("plunger.stroke", "plunger.velocity", "plunger.F", "plunger.FMax",
+                        "plunger.FMean")
+
+    def has_force_driven(self) -> bool:
+        """Whether the FMU can move the plunger itself (``plunger.forceDriven``)."""
+        return all(n in self._vr for n in self.FORCE_DRIVEN + ("plunger.forceDriven",))
+
+    def step_force(self, t: float, h: float, f: float, df_ds: float, df_dv: float = 0.0,
+                   rate: float = 0.0) -> tuple[float, float, float, float, float]:
+        """Force-driven step (``plunger.forceDriven`` true): set the host's force on the plunger
+        ``plunger.FExt = f`` with its slopes ``plunger.dFExt_ds``, ``plunger.dFExt_dv`` and its
+        time rate (fmi2SetRealInputDerivatives), fmi2DoStep(t, h); return the FMU's stroke,
+        velocity, force, largest force and mean force of the step."""
+        if not hasattr(self, "_fd_vr"):
+            self._fd_vr = (ctypes.c_uint * 3)(*(self._vr[n] for n in self.FORCE_DRIVEN))
+            self._fd_val = (ctypes.c_double * 3)()
+            self._fd_rate_vr = (ctypes.c_uint * 1)(self._vr["plunger.FExt"])
+            self._fd_out_vr = (ctypes.c_uint * 5)(*(self._vr[n] for n in self.FORCE_DRIVEN_OUT))
+            self._fd_out = (ctypes.c_double * 5)()
+        self._fd_val[0], self._fd_val[1], self._fd_val[2] = f, df_ds, df_dv
+        self._acc_val[0] = rate
+        tic = time.perf_counter()
+        try:
+            st = self._setReal(self._c, self._fd_vr, 3, self._fd_val)
+            if st > 1:
+                raise FmuStepError("fmi2SetReal", st, t, h, math.nan, math.nan, self.messages)
+            st = self._setDer(self._c, self._fd_rate_vr, 1, self._acc_order, self._acc_val)
+            if st > 1:
+                raise FmuStepError("fmi2SetRealInputDerivatives", st, t, h, math.nan, math.nan,
+                                   self.messages)
+            st = self._doStep(self._c, t, h, 1)
+            self.steps += 1
+            if st > 1:
+                raise FmuStepError("fmi2DoStep", st, t, h, math.nan, math.nan, self.messages)
+            self._getReal(self._c, self._fd_out_vr, 5, self._fd_out)
+        finally:
+            self.fmu_seconds += time.perf_counter() - tic
+        out = tuple(self._fd_out)
+        if not all(math.isfinite(x) for x in out):
+            raise FmuStepError("fmi2GetReal", 3, t, h, out[0], out[1],
+                               list(self.messages) + [f"outputs {out}"])
+        self.t = t + h
+        return out
+
     def get(self, *names: str) -> list[float]:
         """Real variables by name (value references from the model description)."""
         tic = time.perf_counter()
@@ -514,6 +559,11 @@ class MassChainLoad:
     def load(self, t: float) -> float:
         return self.amplitude * math.sin(2.0 * math.pi * self.frequency * t)
 
+    def load_rate(self, t: float) -> float:
+        """d(load)/dt."""
+        w = 2.0 * math.pi * self.frequency
+        return self.amplitude * w * math.cos(w * t)
+
     def solve_step(self, h: float, F_k: float, a: float, c: float,
                    fmu_hold: bool = False, extra_impulse: float = 0.0) -> float:
         """The step's mean velocity v_mean with the FMU force at t+h = a + c v_mean (c = 0 for
@@ -638,6 +688,7 @@ class StepResult:
     fmu_steps: int      # fmi2DoStep calls this host step
     iterations: int = 1
     F_mean: float = math.nan   # the FMU's mean force over the step (impulse couplings)
+    F_max: float = math.nan    # the FMU's largest force over the step (plunger.FMax)
 
 
 class Coupling:
@@ -1027,6 +1078,34 @@ class Impulse(Coupling):
         return StepResult(F_end, n, n, Fm)
 
 
+class ForceDriven(Coupling):
+    """The plunger's mass inside the FMU (``plunger.forceDriven = true``, ``plunger.m`` = the
+    host's mass): the host keeps only its soft side, the chain and the load, and hands the FMU
+    their force on the plunger at the step's start with its linearisation, the chain's slope
+    ``plunger.dFExt_ds`` and the load's rate (fmi2SetRealInputDerivatives of
+    ``plunger.FExt``). The FMU integrates the mass on its oil column with its own
+    error-controlled steps, and returns the stroke and velocity the host takes over. One FMU
+    step per host step, no rollback. The host's own state is then the FMU's."""
+    name = "force-driven"
+
+    def start(self, port, host):
+        if not port.has_force_driven():
+            raise ValueError(f"{port.fmu_path} has no force-driven mode (plunger.forceDriven)")
+        port.request_step_jacobian(False)
+        port.start_values.setdefault("plunger.forceDriven", True)
+        port.start_values.setdefault("plunger.m", host.m)
+        port.start(host.t, host.s, host.v)
+        self.F = port.get("plunger.F")[0]
+
+    def step(self, port, host, h):
+        f = host.chain(host.s) + host.load(host.t)
+        s, v, F, F_max, F_mean = port.step_force(host.t, h, f, host.chain_stiffness(host.s),
+                                                 0.0, host.load_rate(host.t))
+        host.s, host.v, host.t = s, v, host.t + h
+        self.F = F
+        return StepResult(F, 1, F_mean=F_mean, F_max=F_max)
+
+
 COUPLINGS: dict[str, Callable[[], Coupling]] = {
     "explicit": Explicit,
     "fd3": Fd3,
@@ -1039,6 +1118,7 @@ COUPLINGS: dict[str, Callable[[], Coupling]] = {
     "impulse-nodefect": lambda: Impulse(defect=False),
     "impulse-host-trend": lambda: Impulse(predictor="host-trend"),
     "impulse-trapezoid-load": lambda: Impulse(load="trapezoid"),
+    "force-driven": ForceDriven,
 }
 
 

@@ -34,7 +34,7 @@ from coupling import (REPO_ROOT, FmuPort, FmuStepError, MassChainLoad,  # noqa: 
 MASSES = [0.02, 0.05, 0.1, 0.3, 1.0]
 STEPS = [1e-6, 2e-6, 5e-6, 1e-5, 2e-5, 5e-5, 1e-4, 2e-4, 5e-4, 1e-3]
 COUPLINGS = ["explicit", "fd3", "stabilised", "impulse", "impulse-momentum", "impulse-iterated",
-             "iterated"]
+             "iterated", "force-driven"]
 # steps at which only the reference coupling (explicit) runs: the other couplings agree with
 # it there (measured before, docs/coupling.md) and these cells are the grid's most expensive
 FINE_STEPS = [1e-6, 2e-6]
@@ -43,15 +43,19 @@ S_DIVERGED = 0.05  # m: a stroke beyond this is a diverged host (the FMU's range
 
 
 def measure(s: np.ndarray, F: np.ndarray, h: float, window_cycles: int,
-            Fm: np.ndarray | None = None) -> dict:
+            Fm: np.ndarray | None = None, Fx: np.ndarray | None = None) -> dict:
     """Peak of the step-end force samples, mean stroke, stroke amplitude over the window;
-    with ``Fm`` (the FMU's step-mean force of each step) also its peak."""
+    with ``Fm`` (the FMU's step-mean force of each step) also its peak, with ``Fx`` (the
+    FMU's largest force of each step, plunger.FMax) the peak of that."""
     n = int(round(window_cycles / FREQ / h))
     s, F = s[-n:], F[-n:]
     out = {"peak_F": float(F.max()), "mean_s": float(s.mean()),
-           "amp_s": float(0.5 * (s.max() - s.min())), "peak_Fmean": math.nan}
+           "amp_s": float(0.5 * (s.max() - s.min())), "peak_Fmean": math.nan,
+           "peak_Fmax": math.nan}
     if Fm is not None and np.isfinite(Fm[-n:]).all():
         out["peak_Fmean"] = float(Fm[-n:].max())
+    if Fx is not None and np.isfinite(Fx[-n:]).all():
+        out["peak_Fmax"] = float(Fx[-n:].max())
     return out
 
 
@@ -82,6 +86,7 @@ def run_cell(fmu: str, coupling: str, m: float, h: float, t_end: float, s_eq: fl
     S = np.empty(n)
     F = np.empty(n)
     Fm = np.full(n, np.nan)
+    Fx = np.full(n, np.nan)
     tic = time.perf_counter()
     port = FmuPort(fmu)
     c = make_coupling(coupling)
@@ -94,12 +99,12 @@ def run_cell(fmu: str, coupling: str, m: float, h: float, t_end: float, s_eq: fl
         for i in range(n):
             r = c.step(port, host, h)
             fmu_steps += r.fmu_steps
-            S[i], F[i] = host.s, r.F
+            S[i], F[i], Fx[i] = host.s, r.F, r.F_max
             if mean_out:
                 Fm[i] = r.F_mean if math.isfinite(r.F_mean) else port.mean()[0]
             if not (abs(host.s) < S_DIVERGED and math.isfinite(host.v)):
                 raise FloatingPointError(f"host diverged: s = {host.s:.4g} m, v = {host.v:.4g} m/s")
-        row.update(measure(S, F, h, window_cycles, Fm if mean_out else None))
+        row.update(measure(S, F, h, window_cycles, Fm if mean_out else None, Fx))
         row["stable"] = True
         if keep_series:
             row["series_F"] = F.copy()
@@ -219,6 +224,8 @@ def main(argv=None) -> int:
             if r["stable"] else math.nan
         r["err_peak_Fmean"] = r.get("peak_Fmean", math.nan) / sr["ref_peak_mean"] - 1.0 \
             if r["stable"] else math.nan
+        r["err_peak_Fmax"] = r.get("peak_Fmax", math.nan) / ref["peak_F"] - 1.0 \
+            if (ref and r["stable"]) else math.nan
     for r in rows:
         r.pop("series_F", None)
     rows.sort(key=lambda r: (couplings.index(r["coupling"]), r["m"], r["h"]))
@@ -229,6 +236,7 @@ def main(argv=None) -> int:
     keys = ["coupling", "coupling_used", "m", "h", "stable", "peak_F", "mean_s", "amp_s",
             "err_peak_F", "err_mean_s", "err_amp_s", "ref_peak_sampled", "ref_sampling_loss",
             "err_peak_F_sampled", "peak_Fmean", "ref_peak_mean", "err_peak_Fmean",
+            "peak_Fmax", "err_peak_Fmax",
             "fmu_steps_per_host_step", "clamps", "unconverged", "work_fmu", "work_load",
             "work_carry", "energy_change", "substepped", "momentum_dropped", "wall_s", "fmu_s", "t_fail", "failure"]
     with open(csv_path, "w", newline="") as fh:
@@ -248,6 +256,12 @@ def main(argv=None) -> int:
     print(doc_tables(rows, couplings, masses, steps, refs, wall, a.jobs))
     plot(rows, couplings, masses, steps, out, a.tag)
     return 0
+
+
+def _fmax(r: dict) -> str:
+    """`` (FMax +0.1)``: the error of the peak of plunger.FMax, where the cell has it."""
+    e = r.get("err_peak_Fmax", math.nan)
+    return f" (FMax {100 * e:+.1f})" if isinstance(e, float) and math.isfinite(e) else ""
 
 
 def _pct(x: float) -> str:
@@ -296,8 +310,8 @@ def doc_tables(rows, couplings, masses, steps, refs, wall, jobs) -> str:
                     cells.append(f"**unstable** (t={x[0]['t_fail']:.3g} s)")
                 else:
                     r = x[0]
-                    cells.append(f"{100 * r['err_peak_F']:+.1f} / {100 * r['err_mean_s']:+.1f}"
-                                 f" / {100 * r['err_amp_s']:+.1f}")
+                    cells.append(f"{100 * r['err_peak_F']:+.1f}{_fmax(r)} / "
+                                 f"{100 * r['err_mean_s']:+.1f} / {100 * r['err_amp_s']:+.1f}")
             if any(cells):
                 L.append(f"| {h:.0e} | " + " | ".join(cells) + " |")
         L.append("")
@@ -323,7 +337,8 @@ def doc_tables(rows, couplings, masses, steps, refs, wall, jobs) -> str:
                 else:
                     r = x[0]
                     cells.append(f"{100 * r['err_peak_F']:+.1f} [{100 * r['err_peak_F_sampled']:+.1f}]"
-                                 f" / {100 * r['err_mean_s']:+.1f} / {100 * r['err_amp_s']:+.1f}"
+                                 f"{_fmax(r)} / {100 * r['err_mean_s']:+.1f}"
+                                 f" / {100 * r['err_amp_s']:+.1f}"
                                  f" ({r['fmu_steps_per_host_step']:.1f})")
             name = next((r["coupling_used"] for r in rows if r["coupling"] == c), c)
             L.append(f"| {name} | " + " | ".join(cells) + " |")

@@ -383,3 +383,90 @@ def test_impulse_iterated_stable_at_1e3(fmu, equilibrium, needs_jacobian, needs_
     assert c.work_fmu > 0.0
     assert abs(c.work_carry) < 1e-3 * c.work_fmu
     assert abs(host.s) < 5e-3 and 0.0 < r["mean"] < 2e-3
+
+
+@pytest.fixture(scope="module")
+def needs_force_driven(fmu):
+    port = FmuPort(fmu)
+    try:
+        if not port.has_force_driven():
+            pytest.skip(f"{fmu} has no force-driven mode (plunger.forceDriven, plunger.FExt)")
+    finally:
+        port.terminate()
+
+
+def simulate_force_driven(fmu, m, h, s0, t_end=T_END):
+    """The force-driven coupling: its step-end and FMax peaks, mean stroke, amplitude."""
+    host = MassChainLoad(m=m, s=s0)
+    port = FmuPort(fmu)
+    c = make_coupling("force-driven")
+    n = int(round(t_end / h))
+    S, F, Fx = np.empty(n), np.empty(n), np.empty(n)
+    try:
+        c.start(port, host)
+        for i in range(n):
+            r = c.step(port, host, h)
+            F[i], Fx[i], S[i] = r.F, r.F_max, host.s
+    finally:
+        port.terminate()
+    k = int(round(WINDOW / 150.0 / h))
+    return {"peak": F[-k:].max(), "peak_max": Fx[-k:].max(), "mean": S[-k:].mean(),
+            "amp": 0.5 * (S[-k:].max() - S[-k:].min()), "steps": port.steps / n}
+
+
+_sampled_refs: dict = {}
+
+
+def reference_sampled(fmu, m, s0, h):
+    """The reference's peak force seen only at the times k h (cached): what a step-end sampled
+    run shows with no coupling error (docs/coupling.md, "How peak force is measured")."""
+    if (m, h) not in _sampled_refs:
+        F = simulate(fmu, "explicit", m, 1e-6, s0, keep=True)["F"]
+        r = int(round(h / 1e-6))
+        k = int(round(WINDOW / 150.0 / h))
+        _sampled_refs[(m, h)] = F[r - 1::r][-k:].max()
+    return _sampled_refs[(m, h)]
+
+
+@pytest.mark.parametrize("m", [0.02, 0.05, 0.3, 1.0])
+def test_force_driven_meets_the_targets_at_1e4(fmu, equilibrium, needs_force_driven, m):
+    """The mass in the FMU, one FMU step per host step at 1e-4 s, against the mass in the host
+    at 1e-6 s, within the issue's targets: the peak of plunger.FMax within 1 % of the
+    reference's peak, the step-end peak within 1 % of the reference sampled at the same
+    times (over 3 cycles the sampling alone costs up to 7 %), mean stroke and amplitude within
+    5 % (docs/coupling.md, "Force-driven"). Measured, in %: 0.02 kg 0.08 / 0.13 / 0.47 / 0.01,
+    0.05 kg 0.10 / 0.19 / 0.27 / 0.03, 0.3 kg 0.03 / 0.68 / 0.30 / 0.36, 1 kg 0.20 / 0.07 /
+    0.27 / 0.15 (FMax peak / sampled peak / mean / amplitude)."""
+    s_eq, _ = equilibrium
+    ref = reference(fmu, m, s_eq)
+    r = simulate_force_driven(fmu, m, 1e-4, s_eq)
+    assert r["steps"] == 1.0
+    errors = {"peak_max": rel(r["peak_max"], ref["peak"]),
+              "peak_sampled": rel(r["peak"], reference_sampled(fmu, m, s_eq, 1e-4)),
+              "mean": rel(r["mean"], ref["mean"]), "amp": rel(r["amp"], ref["amp"])}
+    assert errors["peak_max"] < 0.01 and errors["peak_sampled"] < 0.01, errors
+    assert errors["mean"] < 0.05 and errors["amp"] < 0.05, errors
+
+
+@pytest.mark.parametrize("m", [0.02, 0.05, 0.1, 0.3, 1.0])
+def test_force_driven_stable_at_1e3(fmu, equilibrium, needs_force_driven, m):
+    """One FMU step per host step of 1e-3 s, every inertia: no FMU error, the plunger bounded
+    (the errors there are the host's force description: docs/coupling.md)."""
+    s_eq, _ = equilibrium
+    r = simulate_force_driven(fmu, m, 1e-3, s_eq)
+    assert math.isfinite(r["peak_max"]) and 0.0 < r["peak_max"] < 5e3, r
+    assert 0.0 < r["mean"] < 2e-3 and r["amp"] < 2e-3, r
+
+
+def test_force_driven_refuses_a_prescribed_stroke(fmu, equilibrium, needs_force_driven):
+    """Once it runs, a force-driven FMU owns the stroke: setting plunger.s is an fmi2Error
+    whose message says what to use instead."""
+    s_eq, _ = equilibrium
+    port = FmuPort(fmu)
+    try:
+        make_coupling("force-driven").start(port, MassChainLoad(m=0.1, s=s_eq))
+        with pytest.raises(FmuStepError) as err:
+            port.step(0.0, 1e-4, s_eq, 0.0)
+        assert "plunger.forceDriven" in " ".join(err.value.log)
+    finally:
+        port.terminate()

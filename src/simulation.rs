@@ -180,13 +180,6 @@ impl<T: Tableau> Simulation<T> {
         self.operating
     }
 
-    /// Changes the relative tolerance, keeping the state.
-    pub fn set_tolerance(&mut self, rtol: f64) {
-        let mut config = solver_config(&self.params, rtol);
-        config.max_step = self.solver.config().max_step;
-        self.solver.set_config(config);
-    }
-
     /// Limits the integrator's step (s).
     pub fn set_max_step(&mut self, max_step: f64) {
         let mut config = *self.solver.config();
@@ -270,32 +263,15 @@ impl<T: Tableau> Simulation<T> {
         self.system.outputs(self.solver.time(), self.solver.state())
     }
 
-    /// Outputs at `t` inside the last step (continuous extension), if available.
-    pub fn outputs_at(&self, t: f64) -> Option<Outputs> {
-        let y = self.solver.interpolate(t)?;
-        Some(self.system.outputs(t, &y))
-    }
-
     /// Rig sample at the current time.
     pub fn sample(&self) -> Sample {
         self.system.sample(self.solver.time(), self.solver.state())
     }
 
-    /// Rig sample at `t` inside the last step (continuous extension), if available.
-    pub fn sample_at(&self, t: f64) -> Option<Sample> {
-        let y = self.solver.interpolate(t)?;
-        Some(self.system.sample(t, &y))
-    }
-
-    /// [`Simulation::sample_at`] with the plunger motion `k` at `t` supplied by the caller: the
+    /// Rig sample at `t` in the last step, the plunger motion `k` at `t` given by the caller: the
     /// rig's loop grid has the same phases every cycle, so it evaluates the excitation there once.
     pub fn sample_at_in_motion(&self, t: f64, k: &Kinematics) -> Option<Sample> {
         let y = self.solver.interpolate(t)?;
         Some(self.system.sample_in_motion(k, &y))
-    }
-
-    /// Start of the last step, where [`Simulation::outputs_at`] is valid from.
-    pub fn last_step_start(&self) -> Option<f64> {
-        self.solver.last_step_start()
     }
 }

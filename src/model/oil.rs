@@ -80,15 +80,6 @@ pub struct Stiffness {
 }
 
 impl Mixture {
-    /// The same oil with air volume fraction `r` at `p0` instead of `r0` (the chamber's free
-    /// air changes when dissolved air is released, [`crate::model::air`]).
-    pub fn with_air(&self, r: f64) -> Mixture {
-        Mixture {
-            r0: r.max(0.0),
-            ..*self
-        }
-    }
-
     /// Volume at `p` of a unit volume of pure oil at `p0`, of a unit volume of air at `p0`, and
     /// the oil bulk modulus at `p`, given also `ln p`.
     #[inline]
@@ -146,19 +137,6 @@ impl Mixture {
             over_p: bulk_modulus / p,
             dln_over_p,
         }
-    }
-
-    /// `E_Res / p` alone, the only stiffness term the right-hand side needs:
-    /// `V / (p V_oil / E_oil + V_air / kappa)`.
-    pub fn over_p_ln(&self, p: f64, ln_p: f64) -> f64 {
-        let (v_oil, v_air, e_oil) = self.volumes(p, ln_p);
-        (v_oil + v_air) / (p * v_oil / e_oil + v_air / self.kappa)
-    }
-
-    /// Air volume fraction at `p`, Eq. (17).
-    pub fn air_fraction(&self, p: f64) -> f64 {
-        let (v_oil, v_air, _) = self.volumes(p, p.ln());
-        v_air / (v_oil + v_air)
     }
 }
 
@@ -238,21 +216,6 @@ mod tests {
         };
         let s = m.stiffness(1e-4);
         assert!((s.over_p / 1.4 - 1.0).abs() < 1e-3, "E/p = {}", s.over_p);
-    }
-
-    #[test]
-    fn fast_over_p_equals_the_full_stiffness() {
-        let m = Mixture {
-            e0: 1.2e9,
-            c: 11.0,
-            r0: 0.003,
-            p0: 1e5,
-            kappa: 1.4,
-        };
-        for &p in &[5e2, 1e5, 7e6] {
-            let full = m.stiffness(p).over_p;
-            assert!((m.over_p_ln(p, p.ln()) / full - 1.0).abs() < 1e-14);
-        }
     }
 
     #[test]

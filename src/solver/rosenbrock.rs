@@ -523,11 +523,6 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         self.at_discontinuity = true;
     }
 
-    /// Step size the next step will try.
-    pub fn proposed_step(&self) -> f64 {
-        self.h
-    }
-
     /// Work done so far.
     pub fn stats(&self) -> Stats {
         self.stats
@@ -543,8 +538,9 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         self.config = config;
     }
 
-    /// State at `t` inside the last step (continuous extension of order 3); `None` if `t` is
-    /// outside it or no step has been taken since the last state change.
+    /// State at `t` inside the last step (continuous extension of order 3 for RODAS4, 4 for
+    /// RODAS5); `None` if `t` is outside it or no step has been taken since the last state
+    /// change.
     pub fn interpolate(&self, t: f64) -> Option<SVector<f64, N>> {
         let d = self.dense.as_ref()?;
         let tol = 1e-12 * (d.t0.abs() + d.h);
@@ -552,11 +548,6 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
             return None;
         }
         Some(d.at(t))
-    }
-
-    /// Start time of the last step (where [`Rosenbrock::interpolate`] is valid from).
-    pub fn last_step_start(&self) -> Option<f64> {
-        self.dense.as_ref().map(|d| d.t0)
     }
 
     /// Integrates until `t_stop`, applying every event on the way.

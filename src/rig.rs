@@ -276,11 +276,11 @@ pub fn check_settings(s: &RigSettings) -> Result<(), RigError> {
         return bad("min cycles", s.min_cycles as f64, "at least 2");
     }
     if s.max_cycles < s.min_cycles {
-        return bad(
-            "max cycles",
-            s.max_cycles as f64,
-            &format!("at least min cycles ({})", s.min_cycles),
-        );
+        // Either may be the one given: the message names both.
+        return Err(RigError::Setting(format!(
+            "min cycles = {} and max cycles = {} are not admissible: min cycles must not exceed max cycles",
+            s.min_cycles, s.max_cycles
+        )));
     }
     if s.periodic_tolerance.is_nan() || s.periodic_tolerance <= 0.0 {
         return bad("periodic tolerance", s.periodic_tolerance, "positive");

@@ -5,7 +5,7 @@
 //! without system fonts.
 
 use anyhow::{anyhow, bail, Result};
-use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
@@ -84,13 +84,15 @@ impl Series {
     }
 }
 
-/// Where a panel's legend goes.
+/// Where a panel's legend goes if it hides no data there. Otherwise it takes the first free
+/// one of the corners and the middles of the sides of the axes ([`legend_place`]), and where
+/// none is free, a column to the right of the axes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Legend {
-    /// Inside a hysteresis loop's empty upper left.
+    /// Upper left, inside a hysteresis loop's usually empty corner.
     #[default]
     UpperLeft,
-    /// Above the quiet middle of a cycle's time trace.
+    /// Upper middle, above the quiet middle of a cycle's time trace.
     UpperMiddle,
 }
 
@@ -301,12 +303,12 @@ fn draw<DB: DrawingBackend>(
             Some((lo, hi)) => lo..hi,
             None => padded(points().map(|p| p.1)),
         };
-        let mut builder = ChartBuilder::on(area);
-        builder
-            .caption(&panel.title, (FAMILY, st.caption))
-            .margin(st.margin)
-            .x_label_area_size(st.label_areas.0)
-            .y_label_area_size(st.label_areas.1);
+        // Margin and caption as plotters' chart builder draws them, here so that the axes below
+        // can be laid out twice (with the legend inside, or in a column beside them).
+        let m = st.margin as i32;
+        let below_caption = area
+            .margin(m, m, m, m)
+            .titled(&panel.title, (FAMILY, st.caption).into_text_style(area))?;
         if panel.x_log {
             // Padded by a factor, not a difference: the axis must stay positive.
             let (lo, hi) = points()
@@ -320,23 +322,116 @@ fn draw<DB: DrawingBackend>(
             } else {
                 (1.0, 10.0)
             };
-            let chart = builder.build_cartesian_2d((lo..hi).log_scale(), y)?;
             // Fewer labels: a decade's crowd its upper end.
-            draw_panel(chart, panel, st, 5)?;
+            draw_axes(&below_caption, panel, st, (lo..hi).log_scale(), y, 5)?;
         } else {
-            let chart = builder.build_cartesian_2d(x, y)?;
-            draw_panel(chart, panel, st, 10)?;
+            draw_axes(&below_caption, panel, st, x, y, 10)?;
         }
     }
     root.present()
 }
 
-/// The mesh, the series and the legend of one panel on its axes (linear or logarithmic x).
+/// A panel's axes: x of any kind (linear or logarithmic), y linear.
+type Axes<'a, DB, X> = ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>;
+
+/// A panel's axes with their label areas on `area`; plotters draws nothing yet.
+fn axes<'a, DB: DrawingBackend + 'a, XS: AsRangedCoord<Value = f64>>(
+    area: &DrawingArea<DB, Shift>,
+    st: &Style,
+    x: XS,
+    y: Range<f64>,
+) -> Result<Axes<'a, DB, XS::CoordDescType>, DrawingAreaErrorKind<DB::ErrorType>> {
+    ChartBuilder::on(area)
+        .x_label_area_size(st.label_areas.0)
+        .y_label_area_size(st.label_areas.1)
+        .build_cartesian_2d(x, y)
+}
+
+/// One panel below its caption: the legend inside the axes where it hides no data
+/// ([`legend_place`]), else in a column to the right of them.
+fn draw_axes<DB: DrawingBackend, XS>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    st: &Style,
+    x: XS,
+    y: Range<f64>,
+    x_labels: usize,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    XS: AsRangedCoord<Value = f64> + Clone,
+    XS::CoordDescType: ValueFormatter<f64>,
+{
+    let chart = axes(area, st, x.clone(), y.clone())?;
+    let size = match legend_size(panel, st)? {
+        Some(size) => size,
+        None => return draw_panel(chart, panel, st, x_labels, None),
+    };
+    let (xs, ys) = chart.plotting_area().get_pixel_range();
+    let curves: Vec<Vec<(i32, i32)>> = panel
+        .series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .map(|p| {
+                    let (x, y) = chart.backend_coord(p);
+                    (x - xs.start, y - ys.start)
+                })
+                .collect()
+        })
+        .collect();
+    let joined: Vec<bool> = panel
+        .series
+        .iter()
+        .map(|s| !matches!(s.mark, Mark::Points | Mark::Crosses))
+        .collect();
+    let area_size = (xs.end - xs.start, ys.end - ys.start);
+    if let Some(corner) = legend_place(panel.legend, size, area_size, &curves, &joined) {
+        return draw_panel(chart, panel, st, x_labels, Some(corner));
+    }
+    let (width, _) = area.dim_in_pixel();
+    let (left, right) = area.split_horizontally(width as i32 - size.0 - 2 * LEGEND_INSET);
+    draw_panel(axes(&left, st, x, y)?, panel, st, x_labels, None)?;
+    // An empty chart as high as the axes, for plotters to draw the legend on.
+    let mut column = ChartBuilder::on(&right)
+        .x_label_area_size(0)
+        .y_label_area_size(0)
+        .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+    draw_legend(&mut column, panel, st, (LEGEND_INSET, 0))
+}
+
+/// Pixel size of `panel`'s legend box as plotters lays it out (`None`: no labelled series).
+fn legend_size<E: std::error::Error + Send + Sync>(
+    panel: &Panel,
+    st: &Style,
+) -> Result<Option<(i32, i32)>, DrawingAreaErrorKind<E>> {
+    if panel.series.iter().all(|s| s.label.is_none()) {
+        return Ok(None);
+    }
+    let font: TextStyle = (FAMILY, st.labels).into_font().into();
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &font);
+    for label in panel.series.iter().filter_map(|s| s.label.as_deref()) {
+        text.push_line(label);
+    }
+    // A font that cannot be measured here would fail in plotters' own legend too.
+    let (w, h) = text
+        .estimate_dimension()
+        .map_err(|_| DrawingAreaErrorKind::LayoutError)?;
+    Ok(Some((
+        w + LEGEND_SAMPLE_WIDTH + 2 * LEGEND_MARGIN,
+        h + 2 * LEGEND_MARGIN,
+    )))
+}
+
+/// The mesh and the series of one panel on its axes (linear or logarithmic x), and its legend
+/// with its top left corner at `legend` (pixels in the axes) if given.
 fn draw_panel<'a, DB: DrawingBackend + 'a, X>(
-    mut chart: ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
+    mut chart: Axes<'a, DB, X>,
     panel: &Panel,
     st: &Style,
     x_labels: usize,
+    legend: Option<(i32, i32)>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
@@ -353,58 +448,31 @@ where
         .draw()?;
     for (i, s) in panel.series.iter().enumerate() {
         let color = s.color.unwrap_or_else(|| palette(i));
-        let label = s.label.as_deref();
         match s.mark {
             Mark::Points => {
-                let drawn = chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
-                if let Some(label) = label {
-                    drawn
-                        .label(label)
-                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
-                }
+                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
             }
             Mark::Crosses => {
-                let drawn = chart.draw_series(
+                chart.draw_series(
                     s.points
                         .iter()
                         .map(|&p| Cross::new(p, 6, color.stroke_width(2))),
                 )?;
-                if let Some(label) = label {
-                    drawn
-                        .label(label)
-                        .legend(move |(x, y)| Cross::new((x + 10, y), 6, color.stroke_width(2)));
-                }
             }
             Mark::Dashed => {
-                let [(dash, gap), (legend_dash, legend_gap)] = st.dashes;
-                let drawn = chart.draw_series(DashedLineSeries::new(
+                let (dash, gap) = st.dashes[0];
+                chart.draw_series(DashedLineSeries::new(
                     s.points.iter().copied(),
                     dash,
                     gap,
                     color.stroke_width(2),
                 ))?;
-                if let Some(label) = label {
-                    drawn.label(label).legend(move |(x, y)| {
-                        DashedPathElement::new(
-                            vec![(x, y), (x + 20, y)],
-                            legend_dash,
-                            legend_gap,
-                            color.stroke_width(2),
-                        )
-                    });
-                }
             }
             Mark::Line | Mark::LinePoints => {
-                let drawn = chart.draw_series(LineSeries::new(
+                chart.draw_series(LineSeries::new(
                     s.points.iter().copied(),
                     color.stroke_width(2),
                 ))?;
-                if let Some(label) = label {
-                    drawn.label(label).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
-                }
                 if s.mark == Mark::LinePoints {
                     chart
                         .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
@@ -412,19 +480,138 @@ where
             }
         }
     }
-    if panel.series.iter().any(|s| s.label.is_some()) {
-        chart
-            .configure_series_labels()
-            .position(match panel.legend {
-                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-                Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
-            })
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font((FAMILY, st.labels))
-            .draw()?;
+    match legend {
+        Some(corner) => draw_legend(&mut chart, panel, st, corner),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// `panel`'s legend on `chart`, its top left corner at `corner` (pixels in the axes): an entry
+/// for every labelled series, in their order, with the series' colour and mark.
+fn draw_legend<'a, DB: DrawingBackend + 'a, X: Ranged<ValueType = f64>>(
+    chart: &mut Axes<'a, DB, X>,
+    panel: &Panel,
+    st: &Style,
+    corner: (i32, i32),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (dash, gap) = st.dashes[1];
+    for (i, s) in panel.series.iter().enumerate() {
+        let label = match &s.label {
+            Some(label) => label,
+            None => continue,
+        };
+        let color = s.color.unwrap_or_else(|| palette(i));
+        let mark = s.mark;
+        // Only the entry: the series itself is drawn already.
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label(label)
+            .legend(move |(x, y)| match mark {
+                Mark::Points => Circle::new((x + 10, y), 4, color.filled()).into_dyn(),
+                Mark::Crosses => Cross::new((x + 10, y), 6, color.stroke_width(2)).into_dyn(),
+                Mark::Dashed => DashedPathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    dash,
+                    gap,
+                    color.stroke_width(2),
+                )
+                .into_dyn(),
+                Mark::Line | Mark::LinePoints => {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)).into_dyn()
+                }
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::Coordinate(corner.0, corner.1))
+        .legend_area_size(LEGEND_SAMPLE_WIDTH as u32)
+        .margin(LEGEND_MARGIN as u32)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font((FAMILY, st.labels))
+        .draw()
+}
+
+/// Width of a legend entry's sample (line, dot, cross) before its text (px; plotters' default).
+const LEGEND_SAMPLE_WIDTH: i32 = 30;
+/// Space inside the legend's frame around its entries (px; plotters' default).
+const LEGEND_MARGIN: i32 = 10;
+/// Distance of a legend from the edges of the axes (px).
+const LEGEND_INSET: i32 = 5;
+/// Room kept free around a legend box: half a line's width and a marker's radius (px).
+const LEGEND_CLEARANCE: i32 = 6;
+
+/// The top left corner (pixels in the axes) of a legend of `size` in axes of `area` where it
+/// covers none of the curves: `preferred` if it is free, else the first free one of the four
+/// corners and the middles of the four sides; `None` when every one of them would hide data.
+/// `curves` are the series' points in pixels in the axes; `joined[i]` says whether curve `i`
+/// is drawn as a line (its segments count too) or as markers (only its points count).
+pub fn legend_place(
+    preferred: Legend,
+    size: (i32, i32),
+    area: (i32, i32),
+    curves: &[Vec<(i32, i32)>],
+    joined: &[bool],
+) -> Option<(i32, i32)> {
+    let left = LEGEND_INSET;
+    let right = area.0 - size.0 - LEGEND_INSET;
+    let centre = (area.0 - size.0) / 2;
+    let top = LEGEND_INSET;
+    let bottom = area.1 - size.1 - LEGEND_INSET;
+    let middle = (area.1 - size.1) / 2;
+    if right < left || bottom < top {
+        return None;
+    }
+    let first = match preferred {
+        Legend::UpperLeft => (left, top),
+        Legend::UpperMiddle => (centre, top),
+    };
+    [
+        first,
+        (left, top),
+        (right, top),
+        (left, bottom),
+        (right, bottom),
+        (centre, top),
+        (centre, bottom),
+        (left, middle),
+        (right, middle),
+    ]
+    .into_iter()
+    .find(|&corner| is_free(corner, size, curves, joined))
+}
+
+/// Whether the legend box at `corner` of `size`, widened by [`LEGEND_CLEARANCE`], holds no
+/// point of the curves (lines sampled every pixel).
+fn is_free(
+    corner: (i32, i32),
+    size: (i32, i32),
+    curves: &[Vec<(i32, i32)>],
+    joined: &[bool],
+) -> bool {
+    let (x0, y0) = (
+        f64::from(corner.0 - LEGEND_CLEARANCE),
+        f64::from(corner.1 - LEGEND_CLEARANCE),
+    );
+    let (x1, y1) = (
+        f64::from(corner.0 + size.0 + LEGEND_CLEARANCE),
+        f64::from(corner.1 + size.1 + LEGEND_CLEARANCE),
+    );
+    let inside = |x: f64, y: f64| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+    curves.iter().zip(joined).all(|(points, &line)| {
+        let pixel = |p: &(i32, i32)| (f64::from(p.0), f64::from(p.1));
+        if !line || points.len() < 2 {
+            return !points.iter().map(pixel).any(|(x, y)| inside(x, y));
+        }
+        !points.windows(2).any(|w| {
+            let ((ax, ay), (bx, by)) = (pixel(&w[0]), pixel(&w[1]));
+            let steps = (bx - ax).abs().max((by - ay).abs()).ceil().max(1.0) as usize;
+            (0..=steps).any(|k| {
+                let f = k as f64 / steps as f64;
+                inside(ax + f * (bx - ax), ay + f * (by - ay))
+            })
+        })
+    })
 }
 
 #[cfg(test)]
@@ -515,6 +702,66 @@ mod tests {
         let r = padded([2.0].into_iter());
         assert!(r.start < 2.0 && r.end > 2.0);
         assert_eq!(padded(std::iter::empty()), 0.0..1.0);
+    }
+
+    #[test]
+    fn a_legend_goes_where_it_hides_nothing() {
+        let size = (100, 40);
+        let area = (400, 300);
+        // A diagonal from the upper left to the lower right, drawn as a line: the preferred
+        // upper left is taken, so is the lower right; the upper right is free.
+        let diagonal = vec![vec![(0, 0), (400, 300)]];
+        let place = legend_place(Legend::UpperLeft, size, area, &diagonal, &[true]);
+        assert_eq!(place, Some((area.0 - size.0 - LEGEND_INSET, LEGEND_INSET)));
+        // A line across the top, its ends outside the axes: the lower left is the first free
+        // place. Drawn as markers only its ends count, and the upper left stays free.
+        let across = vec![vec![(-50, 25), (450, 25)]];
+        let place = legend_place(Legend::UpperLeft, size, area, &across, &[true]);
+        assert_eq!(place, Some((LEGEND_INSET, area.1 - size.1 - LEGEND_INSET)));
+        let place = legend_place(Legend::UpperLeft, size, area, &across, &[false]);
+        assert_eq!(place, Some((LEGEND_INSET, LEGEND_INSET)));
+        // Nothing drawn: the preferred place.
+        let place = legend_place(Legend::UpperMiddle, size, area, &[], &[]);
+        assert_eq!(place, Some(((area.0 - size.0) / 2, LEGEND_INSET)));
+        // Horizontal lines at the top, the middle and the bottom leave no place free.
+        let rows: Vec<Vec<(i32, i32)>> = [10, 150, 290]
+            .iter()
+            .map(|&y| vec![(0, y), (400, y)])
+            .collect();
+        assert_eq!(
+            legend_place(Legend::UpperLeft, size, area, &rows, &[true; 3]),
+            None
+        );
+        // A legend larger than the axes has no place inside them.
+        assert_eq!(
+            legend_place(Legend::UpperLeft, (500, 40), area, &[], &[]),
+            None
+        );
+    }
+
+    #[test]
+    fn a_legend_with_no_free_place_goes_beside_the_axes() {
+        let rows: Vec<Series> = (0..6)
+            .map(|i| {
+                let y = i as f64;
+                Series::line(&format!("row {}", i), vec![(0.0, y), (1.0, y)], palette(i))
+            })
+            .collect();
+        let panel = Panel {
+            title: "rows".into(),
+            series: rows,
+            ..Panel::default()
+        };
+        let svg = String::from_utf8(render(&Figure::single(panel), Format::Svg).unwrap()).unwrap();
+        // Every entry is drawn, to the right of the axes (900 px wide, the legend about 110).
+        let lines: Vec<&str> = svg.lines().collect();
+        let text_x: Vec<f64> = lines
+            .windows(2)
+            .filter(|w| w[0].starts_with("<text") && w[1].trim().starts_with("row "))
+            .filter_map(|w| w[0].split("x=\"").nth(1)?.split('"').next()?.parse().ok())
+            .collect();
+        assert_eq!(text_x.len(), 6, "{}", svg);
+        assert!(text_x.iter().all(|&x| x > 750.0), "{:?}", text_x);
     }
 
     #[test]

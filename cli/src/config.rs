@@ -1,15 +1,296 @@
-//! From arguments to checked values: the parameter set, the operating point, the rig settings
-//! and the output destinations. Everything that can be refused is refused here, before any
-//! experiment runs.
+//! From arguments to checked values: one configuration per command ([`Config`]), built from
+//! the command line before anything runs. The parameter set, the operating point, the rig
+//! settings, every point of a sweep or a paper comparison and the output destinations are
+//! read and checked here, in the order the messages name them; a command's `run` then only
+//! does its work.
 
-use crate::args::{ExperimentArgs, ModelArgs, NumericsArgs};
+use crate::args::{
+    Command, ExperimentArgs, GapArgs, ModelArgs, NumericsArgs, PaperArgs, ParamsArgs, RigArgs,
+    SweepArgs,
+};
+use crate::gap::{self, Allowance};
+use crate::paper::{self as paper_cmd};
+use crate::plot::{self, Format};
+use crate::sweep::{self, Point, Target};
 use anyhow::{anyhow, bail, Context, Result};
 use hydraulic_tensioner::model::oil::CELSIUS;
 use hydraulic_tensioner::model::Operating;
+use hydraulic_tensioner::paper::{self, PaperCase};
 use hydraulic_tensioner::param_file::{start_operating, ParamSet};
 use hydraulic_tensioner::rig::{self, RigSettings};
 use hydraulic_tensioner::simulation::check_operating;
+use hydraulic_tensioner::Params;
 use std::path::{Path, PathBuf};
+
+/// One command, checked: what it runs on and where its results go.
+pub enum Config {
+    /// `tensioner rig`.
+    Rig(RigConfig),
+    /// `tensioner sweep`.
+    Sweep(SweepConfig),
+    /// `tensioner paper`.
+    Paper(PaperConfig),
+    /// `tensioner gap`.
+    Gap(GapConfig),
+    /// `tensioner params`.
+    Params(ParamsConfig),
+}
+
+impl Config {
+    /// The checked configuration of `command`; the first thing refused is the error.
+    pub fn new(command: Command) -> Result<Self> {
+        Ok(match command {
+            Command::Rig(a) => Config::Rig(RigConfig::new(a)?),
+            Command::Sweep(a) => Config::Sweep(SweepConfig::new(a)?),
+            Command::Paper(a) => Config::Paper(PaperConfig::new(a)?),
+            Command::Gap(a) => Config::Gap(GapConfig::new(a)?),
+            Command::Params(a) => Config::Params(ParamsConfig::new(a)?),
+        })
+    }
+}
+
+/// A plot to write: the file and the format its extension asks for.
+#[derive(Clone, Debug)]
+pub struct PlotFile {
+    /// Where it goes.
+    pub path: PathBuf,
+    /// SVG or PNG.
+    pub format: Format,
+}
+
+/// The plot file of a `--plot`-like flag, if given, with its format.
+fn plot_file(path: Option<PathBuf>) -> Result<Option<PlotFile>> {
+    path.map(|path| {
+        let format = plot::format_of(&path)?;
+        Ok(PlotFile { path, format })
+    })
+    .transpose()
+}
+
+/// The paths given, in the order of the flags.
+fn given(paths: &[&Option<PathBuf>]) -> Vec<PathBuf> {
+    paths.iter().filter_map(|p| p.as_ref().cloned()).collect()
+}
+
+/// `tensioner rig`, checked.
+#[derive(Debug)]
+pub struct RigConfig {
+    /// Parameters and operating point.
+    pub model: Model,
+    /// Excitation and numerical settings.
+    pub settings: RigSettings,
+    /// JSON instead of the table.
+    pub json: bool,
+    /// The periodic cycle's loop as CSV.
+    pub csv: Option<PathBuf>,
+    /// The hysteresis loop.
+    pub plot: Option<PlotFile>,
+    /// Pressure and flows over the cycle.
+    pub plot_time: Option<PlotFile>,
+}
+
+impl RigConfig {
+    /// Reads and checks `tensioner rig`'s arguments.
+    pub fn new(a: RigArgs) -> Result<Self> {
+        let model = model(&a.model)?;
+        let settings = settings(&a.experiment)?;
+        check_destinations(&given(&[&a.csv, &a.plot, &a.plot_time]))?;
+        Ok(RigConfig {
+            model,
+            settings,
+            json: a.json,
+            csv: a.csv,
+            plot: plot_file(a.plot)?,
+            plot_time: plot_file(a.plot_time)?,
+        })
+    }
+}
+
+/// `tensioner sweep`, checked: every point it will run.
+#[derive(Debug)]
+pub struct SweepConfig {
+    /// What is varied.
+    pub target: Target,
+    /// The values, in the order given.
+    pub values: Vec<f64>,
+    /// Parameters and operating point before the variation.
+    pub model: Model,
+    /// Rig settings before the variation.
+    pub base: RigSettings,
+    /// One experiment per value, each checked.
+    pub points: Vec<Point>,
+    /// Worker threads (`None`: one per core).
+    pub jobs: Option<usize>,
+    /// JSON instead of the table.
+    pub json: bool,
+    /// The values were spaced logarithmically (`--log`).
+    pub log: bool,
+    /// The summary table as CSV.
+    pub csv: Option<PathBuf>,
+    /// Every point's loop as CSV.
+    pub loops_csv: Option<PathBuf>,
+    /// The loops overlaid.
+    pub plot: Option<PlotFile>,
+    /// Peak force against the value.
+    pub plot_peak: Option<PlotFile>,
+}
+
+impl SweepConfig {
+    /// Reads and checks `tensioner sweep`'s arguments, every point before the first runs.
+    pub fn new(a: SweepArgs) -> Result<Self> {
+        let target = Target::parse(&a.param)?;
+        let values = sweep::values(&a)?;
+        let model = model(&a.model)?;
+        let base = settings(&a.experiment)?;
+        let start = Point {
+            params: model.set.params.clone(),
+            operating: model.operating,
+            settings: base,
+        };
+        let points = values
+            .iter()
+            .map(|&v| {
+                target
+                    .apply(&start, v)
+                    .with_context(|| format!("--param {} = {}", target.name(), v))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        check_destinations(&given(&[&a.csv, &a.loops_csv, &a.plot, &a.plot_peak]))?;
+        Ok(SweepConfig {
+            target,
+            values,
+            model,
+            base,
+            points,
+            plot: plot_file(a.plot)?,
+            plot_peak: plot_file(a.plot_peak)?,
+            jobs: jobs(a.jobs)?,
+            json: a.json,
+            log: a.log,
+            csv: a.csv,
+            loops_csv: a.loops_csv,
+        })
+    }
+}
+
+/// `tensioner paper`, checked: every case merged over the parameter set.
+#[derive(Debug)]
+pub struct PaperConfig {
+    /// How the cases file is named in the output.
+    pub source: String,
+    /// The cases, in the file's order.
+    pub cases: Vec<PaperCase>,
+    /// The parameter file, if one was given.
+    pub params: Option<PathBuf>,
+    /// Each case's parameters, operating point and rig settings.
+    pub points: Vec<(Params, Operating, RigSettings)>,
+    /// Worker threads (`None`: one per core).
+    pub jobs: Option<usize>,
+    /// JSON instead of the table.
+    pub json: bool,
+    /// Figs. 9-14 from the model.
+    pub plot: Option<PlotFile>,
+}
+
+impl PaperConfig {
+    /// Reads and checks `tensioner paper`'s arguments and every case.
+    pub fn new(a: PaperArgs) -> Result<Self> {
+        let (source, text) = paper_cmd::cases_source(a.cases.as_deref())?;
+        let cases = paper::parse_cases(&text).map_err(|e| anyhow!("{}: {}", source, e))?;
+        let set = load_set(a.params.as_deref())?;
+        // The library sets each case's excitation; the numerical flags apply on top.
+        let points = cases
+            .iter()
+            .map(|c| {
+                let (params, op, s) = paper::setup(&set.params, &c.conditions)
+                    .map_err(|e| anyhow!("Fig. {} ({}): {}", c.figure, paper_cmd::varied(c), e))?;
+                let s = numerics(&a.numerics, s);
+                check_settings(&s)?;
+                Ok((params, op, s))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        if let Some(p) = &a.plot {
+            check_destination(p)?;
+        }
+        Ok(PaperConfig {
+            source,
+            cases,
+            params: a.params,
+            points,
+            plot: plot_file(a.plot)?,
+            jobs: jobs(a.jobs)?,
+            json: a.json,
+        })
+    }
+}
+
+/// `tensioner gap`, checked.
+#[derive(Debug)]
+pub struct GapConfig {
+    /// The allowable peak plunger force.
+    pub allowance: Allowance,
+    /// Parameters and operating point.
+    pub model: Model,
+    /// Excitation and numerical settings.
+    pub settings: RigSettings,
+    /// Smallest gap searched (m).
+    pub gap_min: f64,
+    /// Largest gap searched (m).
+    pub gap_max: f64,
+    /// Relative width of the final bracket.
+    pub gap_tolerance: f64,
+    /// JSON instead of the table.
+    pub json: bool,
+}
+
+impl GapConfig {
+    /// Reads and checks `tensioner gap`'s arguments (the bracket itself is checked by
+    /// [`gap::search`] before its first run).
+    pub fn new(a: GapArgs) -> Result<Self> {
+        let allowance = gap::allowance(&a)?;
+        let model = model(&a.model)?;
+        let settings = settings(&a.experiment)?;
+        // Both ends must be admissible gaps before anything runs.
+        for h in [a.gap_min, a.gap_max] {
+            model.set.params.clone().set_by_name("leakage.h", h)?;
+        }
+        Ok(GapConfig {
+            allowance,
+            model,
+            settings,
+            gap_min: a.gap_min,
+            gap_max: a.gap_max,
+            gap_tolerance: a.gap_tolerance,
+            json: a.json,
+        })
+    }
+}
+
+/// `tensioner params`, checked.
+#[derive(Debug)]
+pub struct ParamsConfig {
+    /// The parameter set, completed with the defaults.
+    pub set: ParamSet,
+    /// Where to write the complete JSON file, if anywhere.
+    pub write: Option<PathBuf>,
+    /// Print the JSON file instead of the table.
+    pub json: bool,
+}
+
+impl ParamsConfig {
+    /// Reads and checks `tensioner params`' arguments.
+    pub fn new(a: ParamsArgs) -> Result<Self> {
+        let set = load_set(a.params.as_deref())?;
+        if let Some(path) = &a.write {
+            check_destination(path)?;
+        }
+        Ok(ParamsConfig {
+            set,
+            write: a.write,
+            json: a.json,
+        })
+    }
+}
 
 /// Where the parameters came from.
 #[derive(Clone, Debug)]
@@ -33,7 +314,7 @@ impl Model {
 }
 
 /// Reads and checks a parameter file; `None` gives the FMU start values.
-pub fn load_set(path: Option<&Path>) -> Result<ParamSet> {
+fn load_set(path: Option<&Path>) -> Result<ParamSet> {
     let path = match path {
         Some(p) => p,
         None => return Ok(ParamSet::table1()),
@@ -44,7 +325,7 @@ pub fn load_set(path: Option<&Path>) -> Result<ParamSet> {
 }
 
 /// The parameter set and operating point of the experiment commands.
-pub fn model(a: &ModelArgs) -> Result<Model> {
+fn model(a: &ModelArgs) -> Result<Model> {
     let set = load_set(a.params.as_deref())?;
     let mut operating = set.operating(start_operating());
     if let Some(p) = a.supply_p {
@@ -65,7 +346,7 @@ pub fn model(a: &ModelArgs) -> Result<Model> {
 }
 
 /// Rig settings: the defaults (the paper's 0.2 mm at 100 Hz) with the flags applied.
-pub fn settings(a: &ExperimentArgs) -> Result<RigSettings> {
+fn settings(a: &ExperimentArgs) -> Result<RigSettings> {
     let mut s = RigSettings::default();
     if let Some(x) = a.amplitude {
         s.amplitude = x;
@@ -99,7 +380,7 @@ pub fn settings(a: &ExperimentArgs) -> Result<RigSettings> {
 }
 
 /// `base` with the numerical flags applied (not yet checked).
-pub fn numerics(a: &NumericsArgs, mut s: RigSettings) -> RigSettings {
+fn numerics(a: &NumericsArgs, mut s: RigSettings) -> RigSettings {
     if let Some(x) = a.tolerance {
         s.solver_tolerance = x;
     }
@@ -129,7 +410,7 @@ pub fn check_settings(s: &RigSettings) -> Result<()> {
 }
 
 /// Refuses an output path whose directory does not exist, before hours of sweeping.
-pub fn check_destination(path: &Path) -> Result<()> {
+fn check_destination(path: &Path) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -149,10 +430,10 @@ pub fn check_destination(path: &Path) -> Result<()> {
 
 /// [`check_destination`] for every output file of one command, and no file named twice (one
 /// output would silently overwrite the other): checked before anything runs.
-pub fn check_destinations(paths: &[&Path]) -> Result<()> {
+fn check_destinations(paths: &[PathBuf]) -> Result<()> {
     for (i, path) in paths.iter().enumerate() {
         check_destination(path)?;
-        let same = |other: &&Path| {
+        let same = |other: &PathBuf| {
             other == path
                 || matches!(
                     (absolute(other), absolute(path)),
@@ -178,11 +459,16 @@ fn absolute(path: &Path) -> Option<std::path::PathBuf> {
     Some(dir.canonicalize().ok()?.join(path.file_name()?))
 }
 
-/// A thread pool with `jobs` threads (default: one per core).
-pub fn thread_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
+/// `--jobs`, refused when 0.
+fn jobs(jobs: Option<usize>) -> Result<Option<usize>> {
     if jobs == Some(0) {
         bail!("--jobs must be at least 1");
     }
+    Ok(jobs)
+}
+
+/// A thread pool with `jobs` threads (`None`: one per core; a checked [`jobs`]).
+pub fn thread_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.unwrap_or(0))
         .build()
@@ -214,6 +500,30 @@ mod tests {
         a.supply_p = Some(-1.0);
         let e = model(&a).unwrap_err().to_string();
         assert!(e.contains("supply.p"), "{}", e);
+    }
+
+    #[test]
+    fn min_cycles_above_max_cycles_names_both() {
+        let mut a = ExperimentArgs {
+            amplitude: None,
+            amplitude_mm: None,
+            frequency: None,
+            tolerance: None,
+            periodic_tolerance: None,
+            min_cycles: Some(1000),
+            max_cycles: None,
+            samples_per_cycle: None,
+            min_steps_per_cycle: None,
+            max_steps: None,
+        };
+        let e = settings(&a).unwrap_err().to_string();
+        assert!(
+            e.contains("min cycles = 1000") && e.contains("max cycles = 400"),
+            "{}",
+            e
+        );
+        a.max_cycles = Some(1000);
+        assert!(settings(&a).is_ok());
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! found by bisection on `leakage.h` (on a log scale: the force goes roughly as 1/h^3).
 
 use crate::args::GapArgs;
-use crate::config::{self, Model};
+use crate::config::{GapConfig, Model};
 use crate::format::{self, sig, OperatingJson, Pairs};
 use crate::output::Output;
 use anyhow::{anyhow, bail, Result};
@@ -129,35 +129,34 @@ pub fn search(
 }
 
 /// Runs `tensioner gap` up to its rendered output.
-pub fn run(a: GapArgs) -> Result<Output> {
-    let allowance = allowance(&a)?;
-    let model = config::model(&a.model)?;
-    let settings = config::settings(&a.experiment)?;
-    // Both ends must be admissible gaps before anything runs.
-    for h in [a.gap_min, a.gap_max] {
-        model.set.params.clone().set_by_name("leakage.h", h)?;
-    }
+pub fn run(c: GapConfig) -> Result<Output> {
+    let GapConfig {
+        allowance,
+        model,
+        settings,
+        ..
+    } = &c;
     let start = Instant::now();
     let s = search(
         allowance.force,
-        a.gap_min,
-        a.gap_max,
-        a.gap_tolerance,
+        c.gap_min,
+        c.gap_max,
+        c.gap_tolerance,
         |h| {
             let mut p = model.set.params.clone();
             p.set_by_name("leakage.h", h)?;
-            let r = rig::run(&p, model.operating, &settings)
+            let r = rig::run(&p, model.operating, settings)
                 .map_err(|e| anyhow!("leakage.h = {} m: {}", h, e))?;
             Ok(r.metrics.peak_force)
         },
     )?;
     let elapsed = start.elapsed().as_secs_f64();
-    Ok(Output::text(if a.json {
-        format::json_text(&json_value(&allowance, &s, &model, &settings))
+    Ok(Output::text(if c.json {
+        format::json_text(&json_value(allowance, &s, model, settings))
     } else {
         format!(
             "{}search: {} runs in {:.2} s\n",
-            table(&allowance, &s, &model, &settings, &a),
+            table(&s, &c),
             s.runs.len(),
             elapsed
         )
@@ -165,13 +164,8 @@ pub fn run(a: GapArgs) -> Result<Output> {
 }
 
 /// The human-readable answer.
-pub fn table(
-    al: &Allowance,
-    s: &Search,
-    model: &Model,
-    settings: &RigSettings,
-    a: &GapArgs,
-) -> String {
+pub fn table(s: &Search, c: &GapConfig) -> String {
+    let (al, model, settings) = (&c.allowance, &c.model, &c.settings);
     let mut out = format!(
         "tensioner gap: {}\nexcitation       {}\noperating point  {}\n\n",
         model.label(),
@@ -196,14 +190,14 @@ pub fn table(
     if s.at_lower_end {
         out += &format!(
             "note: the smallest gap searched ({} mm) already keeps within the allowance; lower --gap-min to search further\n",
-            sig(a.gap_min * 1e3, 4)
+            sig(c.gap_min * 1e3, 4)
         );
     } else {
         out += &format!(
             "bracket                  {} .. {} mm, to {} relative\n",
-            sig(a.gap_min * 1e3, 3),
-            sig(a.gap_max * 1e3, 3),
-            a.gap_tolerance
+            sig(c.gap_min * 1e3, 3),
+            sig(c.gap_max * 1e3, 3),
+            c.gap_tolerance
         );
     }
     if s.non_monotonic {

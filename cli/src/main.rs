@@ -1,11 +1,11 @@
 //! `tensioner`: the command-line test rig of the hydraulic chain-tensioner model.
 //!
 //! Glue over the `hydraulic_tensioner` library, one way through: the arguments are parsed
-//! ([`args`]) and turned into a validated configuration ([`config`]); a command runs the
-//! experiments and formats the results with pure functions ([`rig`], [`sweep`], [`paper`],
-//! [`gap`], [`params`], [`format`], and [`plot`] from the package's library, which the
-//! validation report's generator shares); [`output`] writes the files (whole or not at all)
-//! and prints.
+//! ([`args`]) and turned into one validated configuration per command ([`config`]), all of it
+//! checked before anything runs; the command then runs the experiments and formats the
+//! results with pure functions ([`rig`], [`sweep`], [`paper`], [`gap`], [`params`],
+//! [`format`], and [`plot`] from the package's library, which the validation report's
+//! generator shares); [`output`] writes the files (whole or not at all) and prints.
 
 mod args;
 mod config;
@@ -33,13 +33,14 @@ fn main() -> ExitCode {
     }
 }
 
-/// Runs one command to its output, writing nothing yet.
+/// Runs one command to its output, writing nothing yet: its whole configuration is read and
+/// checked first ([`config::Config`]), then the command does its work.
 fn run(cli: args::Cli) -> anyhow::Result<output::Output> {
-    match cli.command {
-        args::Command::Rig(a) => rig::run(a),
-        args::Command::Sweep(a) => sweep::run(a),
-        args::Command::Paper(a) => paper::run(a),
-        args::Command::Gap(a) => gap::run(a),
-        args::Command::Params(a) => params::run(a),
+    match config::Config::new(cli.command)? {
+        config::Config::Rig(c) => rig::run(c),
+        config::Config::Sweep(c) => sweep::run(c),
+        config::Config::Paper(c) => paper::run(c),
+        config::Config::Gap(c) => gap::run(c),
+        config::Config::Params(c) => params::run(c),
     }
 }

@@ -7,8 +7,7 @@
 //! `supply.p = supply_pressure * 1e6 + ambient.p`; the model's peak chamber pressure is compared
 //! as gauge pressure, `(chamber.p - ambient.p) / 1e6`; relative error = model / paper - 1.
 
-use crate::args::PaperArgs;
-use crate::config;
+use crate::config::{self, PaperConfig};
 use crate::format::{self, sig, Align, Table};
 use crate::output::Output;
 use crate::plot::{self, Figure, Legend, Mark, Panel, Series, Style};
@@ -97,28 +96,18 @@ pub fn worst(outcomes: &[Outcome]) -> Option<usize> {
 }
 
 /// Runs `tensioner paper` up to its rendered output.
-pub fn run(a: PaperArgs) -> Result<Output> {
-    let (source, text) = cases_source(a.cases.as_deref())?;
-    let cases = paper::parse_cases(&text).map_err(|e| anyhow!("{}: {}", source, e))?;
-    let set = config::load_set(a.params.as_deref())?;
-    // The library sets each case's excitation; the numerical flags apply on top.
-    let points = cases
-        .iter()
-        .map(|c| {
-            let (params, op, s) = paper::setup(&set.params, &c.conditions)
-                .map_err(|e| anyhow!("Fig. {} ({}): {}", c.figure, varied(c), e))?;
-            let s = config::numerics(&a.numerics, s);
-            config::check_settings(&s)?;
-            Ok((params, op, s))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    if let Some(p) = &a.plot {
-        config::check_destination(p)?;
-    }
-    let plot_format = a.plot.as_deref().map(plot::format_of).transpose()?;
-
-    let pool = config::thread_pool(a.jobs)?;
-    let bar = progress::bar(points.len(), a.json, "paper cases");
+pub fn run(c: PaperConfig) -> Result<Output> {
+    let PaperConfig {
+        source,
+        cases,
+        params: params_file,
+        points,
+        jobs,
+        json,
+        plot: plot_file,
+    } = c;
+    let pool = config::thread_pool(jobs)?;
+    let bar = progress::bar(points.len(), json, "paper cases");
     let start = Instant::now();
     let runs = pool.install(|| {
         points
@@ -149,12 +138,12 @@ pub fn run(a: PaperArgs) -> Result<Output> {
         })
         .collect();
 
-    let label = match &a.params {
+    let label = match &params_file {
         Some(p) => p.display().to_string(),
         None => "FMU start values".into(),
     };
-    let mut out = Output::text(if a.json {
-        format::json_text(&json_value(&outcomes, &source, a.params.as_deref()))
+    let mut out = Output::text(if json {
+        format::json_text(&json_value(&outcomes, &source, params_file.as_deref()))
     } else {
         format!(
             "{}\n{} cases in {:.2} s on {} threads\n",
@@ -164,8 +153,8 @@ pub fn run(a: PaperArgs) -> Result<Output> {
             pool.current_num_threads()
         )
     });
-    if let (Some(p), Some(f)) = (&a.plot, plot_format) {
-        out.file(p, plot::render(&figure(&outcomes), f)?);
+    if let Some(f) = &plot_file {
+        out.file(&f.path, plot::render(&figure(&outcomes), f.format)?);
     }
     Ok(out)
 }

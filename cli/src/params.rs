@@ -1,8 +1,7 @@
 //! `tensioner params`: the parameter table (name, value, unit, source) of the start values or
 //! of a parameter file, and the complete JSON file generated from it (`params/table1.json`).
 
-use crate::args::ParamsArgs;
-use crate::config;
+use crate::config::ParamsConfig;
 use crate::format::{exact, sig, Align, DisplayUnit, Table};
 use crate::output::Output;
 use anyhow::Result;
@@ -11,20 +10,16 @@ use hydraulic_tensioner::variables::{self, VarType, PARAMETERS};
 use hydraulic_tensioner::Params;
 
 /// Runs `tensioner params` up to its rendered output.
-pub fn run(a: ParamsArgs) -> Result<Output> {
-    let set = config::load_set(a.params.as_deref())?;
-    if let Some(path) = &a.write {
-        config::check_destination(path)?;
-    }
-    let json = set.to_json();
-    let mut out = Output::text(if a.json {
+pub fn run(c: ParamsConfig) -> Result<Output> {
+    let json = c.set.to_json();
+    let mut out = Output::text(if c.json {
         json.clone()
-    } else if a.write.is_some() {
+    } else if c.write.is_some() {
         String::new()
     } else {
-        table(&set)
+        table(&c.set)
     });
-    if let Some(path) = &a.write {
+    if let Some(path) = &c.write {
         out.file(path, json.into_bytes());
     }
     Ok(out)

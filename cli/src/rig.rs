@@ -1,8 +1,7 @@
 //! `tensioner rig`: one sinusoidal experiment, its metrics as a table or JSON, the periodic
 //! cycle as CSV and plots.
 
-use crate::args::RigArgs;
-use crate::config::{self, Model};
+use crate::config::{Model, RigConfig};
 use crate::format::{self, sig, Align, MetricsJson, OperatingJson, Pairs, ParamsJson, Table};
 use crate::output::Output;
 use crate::plot::{self, Figure, Legend, Mark, Panel, Series};
@@ -10,7 +9,6 @@ use crate::progress;
 use anyhow::{anyhow, Result};
 use hydraulic_tensioner::rig::{self, LoopSample, RigResult, RigSettings};
 use serde::Serialize;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// One finished experiment with where its inputs came from.
@@ -21,21 +19,10 @@ pub struct RigRun {
 }
 
 /// Runs `tensioner rig` up to its rendered output.
-pub fn run(a: RigArgs) -> Result<Output> {
-    let model = config::model(&a.model)?;
-    let settings = config::settings(&a.experiment)?;
-    let destinations: Vec<&Path> = [&a.csv, &a.plot, &a.plot_time]
-        .into_iter()
-        .flatten()
-        .map(|p| p.as_path())
-        .collect();
-    config::check_destinations(&destinations)?;
-    let plot_formats = (
-        a.plot.as_deref().map(plot::format_of).transpose()?,
-        a.plot_time.as_deref().map(plot::format_of).transpose()?,
-    );
+pub fn run(c: RigConfig) -> Result<Output> {
+    let settings = c.settings;
     let start = Instant::now();
-    let bar = progress::cycles(a.json);
+    let bar = progress::cycles(c.json);
     let mut show = |cycles: usize, m: &rig::CycleMetrics| {
         if start.elapsed() > Duration::from_secs(1) {
             bar.set_message(format!(
@@ -45,31 +32,31 @@ pub fn run(a: RigArgs) -> Result<Output> {
             bar.tick();
         }
     };
-    let result = rig::run_observed(&model.set.params, model.operating, &settings, &mut show)
+    let result = rig::run_observed(&c.model.set.params, c.model.operating, &settings, &mut show)
         .map_err(|e| anyhow!("rig: {}", e));
     bar.finish_and_clear();
     let result = result?;
     let run = RigRun {
-        model,
+        model: c.model,
         result,
         elapsed: start.elapsed(),
     };
-    let mut out = Output::text(if a.json {
+    let mut out = Output::text(if c.json {
         format::json_text(&json_value(&run))
     } else {
         table(&run)
     });
-    if let Some(path) = &a.csv {
+    if let Some(path) = &c.csv {
         out.file(
             path,
             format::loop_csv(&run.result.loop_samples).into_bytes(),
         );
     }
-    if let (Some(path), (Some(f), _)) = (&a.plot, plot_formats) {
-        out.file(path, plot::render(&loop_figure(&run), f)?);
+    if let Some(f) = &c.plot {
+        out.file(&f.path, plot::render(&loop_figure(&run), f.format)?);
     }
-    if let (Some(path), (_, Some(f))) = (&a.plot_time, plot_formats) {
-        out.file(path, plot::render(&time_figure(&run), f)?);
+    if let Some(f) = &c.plot_time {
+        out.file(&f.path, plot::render(&time_figure(&run), f.format)?);
     }
     Ok(out)
 }

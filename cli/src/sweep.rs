@@ -2,12 +2,12 @@
 //! value an independent experiment run in parallel; results in the order of the values.
 
 use crate::args::SweepArgs;
-use crate::config::{self, Model};
+use crate::config::{self, Model, SweepConfig};
 use crate::format::{self, sig, Align, DisplayUnit, MetricsJson, OperatingJson, Pairs, Table};
 use crate::output::Output;
 use crate::plot::{self, Figure, Legend, Mark, Panel, Series};
 use crate::progress;
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::param_file::closest_name;
 use hydraulic_tensioner::rig::{self, LoopSample, RigResult, RigSettings};
@@ -16,7 +16,6 @@ use hydraulic_tensioner::variables::{Variable, PARAMETERS};
 use hydraulic_tensioner::Params;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// What a sweep varies.
@@ -180,36 +179,12 @@ pub struct SweepRun {
 }
 
 /// Runs `tensioner sweep` up to its rendered output.
-pub fn run(a: SweepArgs) -> Result<Output> {
-    let target = Target::parse(&a.param)?;
-    let values = values(&a)?;
-    let model = config::model(&a.model)?;
-    let base_settings = config::settings(&a.experiment)?;
-    let base = Point {
-        params: model.set.params.clone(),
-        operating: model.operating,
-        settings: base_settings,
-    };
-    // Every point is checked before the first one runs.
-    let points = values
-        .iter()
-        .map(|&v| {
-            target
-                .apply(&base, v)
-                .with_context(|| format!("--param {} = {}", target.name(), v))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let destinations: Vec<&Path> = [&a.csv, &a.loops_csv, &a.plot, &a.plot_peak]
-        .into_iter()
-        .flatten()
-        .map(|p| p.as_path())
-        .collect();
-    config::check_destinations(&destinations)?;
-    let loops_format = a.plot.as_deref().map(plot::format_of).transpose()?;
-    let peak_format = a.plot_peak.as_deref().map(plot::format_of).transpose()?;
-
-    let pool = config::thread_pool(a.jobs)?;
-    let bar = progress::bar(points.len(), a.json, &format!("sweep {}", target.name()));
+pub fn run(c: SweepConfig) -> Result<Output> {
+    let target = c.target;
+    let points = &c.points;
+    let values = c.values;
+    let pool = config::thread_pool(c.jobs)?;
+    let bar = progress::bar(points.len(), c.json, &format!("sweep {}", target.name()));
     let start = Instant::now();
     let results = pool.install(|| {
         points
@@ -226,24 +201,24 @@ pub fn run(a: SweepArgs) -> Result<Output> {
     bar.finish_and_clear();
     let run = SweepRun {
         target,
-        model,
-        base: base_settings,
+        model: c.model,
+        base: c.base,
         values,
         results,
         elapsed: start.elapsed(),
         threads: pool.current_num_threads(),
-        log: a.log,
+        log: c.log,
     };
 
-    let mut out = Output::text(if a.json {
+    let mut out = Output::text(if c.json {
         format::json_text(&json_value(&run))
     } else {
         table(&run)
     });
-    if let Some(path) = &a.csv {
+    if let Some(path) = &c.csv {
         out.file(path, summary_csv(&run).into_bytes());
     }
-    if let Some(path) = &a.loops_csv {
+    if let Some(path) = &c.loops_csv {
         let loops: Vec<(f64, &[LoopSample])> = run
             .values
             .iter()
@@ -253,11 +228,11 @@ pub fn run(a: SweepArgs) -> Result<Output> {
         let csv = format::loops_csv(&value_column(target), &loops);
         out.file(path, csv.into_bytes());
     }
-    if let (Some(path), Some(f)) = (&a.plot, loops_format) {
-        out.file(path, plot::render(&loops_figure(&run), f)?);
+    if let Some(f) = &c.plot {
+        out.file(&f.path, plot::render(&loops_figure(&run), f.format)?);
     }
-    if let (Some(path), Some(f)) = (&a.plot_peak, peak_format) {
-        out.file(path, plot::render(&peak_figure(&run), f)?);
+    if let Some(f) = &c.plot_peak {
+        out.file(&f.path, plot::render(&peak_figure(&run), f.format)?);
     }
     Ok(out)
 }

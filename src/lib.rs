@@ -15,6 +15,7 @@
 
 pub mod fmi2;
 pub mod force_driven;
+pub mod leakdown;
 pub mod model;
 pub mod model_description;
 pub mod paper;

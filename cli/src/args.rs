@@ -36,6 +36,43 @@ pub enum Command {
     Gap(GapArgs),
     /// The parameter table (name, value, unit, source), or the complete JSON parameter file.
     Params(ParamsArgs),
+    /// The leak-down test: a constant force on the plunger (with its mass) from the installed
+    /// position; the time to travel a given stroke and the bleed-down rate.
+    Leakdown(LeakdownArgs),
+}
+
+/// Arguments of `tensioner leakdown`.
+#[derive(Debug, Args)]
+pub struct LeakdownArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Constant force on the plunger, pushing it into the housing (N). Default: 200 N.
+    #[arg(allow_negative_numbers = true, long, value_name = "N")]
+    pub force: Option<f64>,
+    /// Mass moved with the plunger (kg). Default: the parameter set's plunger.m.
+    #[arg(allow_negative_numbers = true, long, value_name = "KG")]
+    pub mass: Option<f64>,
+    /// Supply off: the check valve's feed at ambient pressure (no refill). Default: on.
+    #[arg(long)]
+    pub supply_off: bool,
+    /// Travel before the timing starts (m). Default: 0.1 mm.
+    #[arg(allow_negative_numbers = true, long, value_name = "M")]
+    pub after: Option<f64>,
+    /// The timed travel (m). Default: 1 mm.
+    #[arg(allow_negative_numbers = true, long, value_name = "M")]
+    pub travel: Option<f64>,
+    /// Give up after this time (s). Default: 600 s.
+    #[arg(allow_negative_numbers = true, long, value_name = "S")]
+    pub max_time: Option<f64>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the record (time, stroke, velocity, force, pressure, flows; SI).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Plot stroke and chamber pressure against time; .svg or .png.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Parameter set and operating point, common to the experiment commands.

@@ -5,14 +5,15 @@
 //! does its work.
 
 use crate::args::{
-    Command, ExperimentArgs, GapArgs, ModelArgs, NumericsArgs, PaperArgs, ParamsArgs, RigArgs,
-    SweepArgs,
+    Command, ExperimentArgs, GapArgs, LeakdownArgs, ModelArgs, NumericsArgs, PaperArgs, ParamsArgs,
+    RigArgs, SweepArgs,
 };
 use crate::gap::{self, Allowance};
 use crate::paper::{self as paper_cmd};
 use crate::plot::{self, Format};
 use crate::sweep::{self, Point, Target};
 use anyhow::{anyhow, bail, Context, Result};
+use hydraulic_tensioner::leakdown::{self, LeakdownSettings};
 use hydraulic_tensioner::model::oil::CELSIUS;
 use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::paper::{self, PaperCase};
@@ -34,6 +35,8 @@ pub enum Config {
     Gap(GapConfig),
     /// `tensioner params`.
     Params(ParamsConfig),
+    /// `tensioner leakdown`.
+    Leakdown(LeakdownConfig),
 }
 
 impl Config {
@@ -45,6 +48,7 @@ impl Config {
             Command::Paper(a) => Config::Paper(PaperConfig::new(a)?),
             Command::Gap(a) => Config::Gap(GapConfig::new(a)?),
             Command::Params(a) => Config::Params(ParamsConfig::new(a)?),
+            Command::Leakdown(a) => Config::Leakdown(LeakdownConfig::new(a)?),
         })
     }
 }
@@ -262,6 +266,48 @@ impl GapConfig {
             gap_max: a.gap_max,
             gap_tolerance: a.gap_tolerance,
             json: a.json,
+        })
+    }
+}
+
+/// `tensioner leakdown`, checked.
+#[derive(Debug)]
+pub struct LeakdownConfig {
+    /// Parameters and operating point.
+    pub model: Model,
+    /// The test.
+    pub settings: LeakdownSettings,
+    /// JSON instead of the table.
+    pub json: bool,
+    /// The record as CSV.
+    pub csv: Option<PathBuf>,
+    /// Stroke and pressure against time.
+    pub plot: Option<PlotFile>,
+}
+
+impl LeakdownConfig {
+    /// Reads and checks `tensioner leakdown`'s arguments (the settings' ranges are checked by
+    /// [`leakdown::check`] before anything runs).
+    pub fn new(a: LeakdownArgs) -> Result<Self> {
+        let model = model(&a.model)?;
+        let d = LeakdownSettings::default();
+        let settings = LeakdownSettings {
+            force: a.force.unwrap_or(d.force),
+            mass: a.mass.unwrap_or(model.set.params.plunger_m),
+            supply: !a.supply_off,
+            after: a.after.unwrap_or(d.after),
+            travel: a.travel.unwrap_or(d.travel),
+            max_time: a.max_time.unwrap_or(d.max_time),
+            ..d
+        };
+        leakdown::check(&settings).map_err(|e| anyhow!("leakdown: {}", e))?;
+        check_destinations(&given(&[&a.csv, &a.plot]))?;
+        Ok(LeakdownConfig {
+            model,
+            settings,
+            json: a.json,
+            csv: a.csv,
+            plot: plot_file(a.plot)?,
         })
     }
 }

@@ -3,7 +3,7 @@
 //! Glue over the `hydraulic_tensioner` library, one way through: the arguments are parsed
 //! ([`args`]) and turned into one validated configuration per command ([`config`]), all of it
 //! checked before anything runs; the command then runs the experiments and formats the
-//! results with pure functions ([`rig`], [`sweep`], [`paper`], [`gap`], [`params`],
+//! results with pure functions ([`rig`], [`sweep`], [`paper`], [`gap`], [`params`], [`leakdown`],
 //! [`format`], and [`plot`] from the package's library, which the validation report's
 //! generator shares); [`output`] writes the files (whole or not at all) and prints.
 
@@ -11,6 +11,7 @@ mod args;
 mod config;
 mod format;
 mod gap;
+mod leakdown;
 mod output;
 mod paper;
 mod params;
@@ -42,5 +43,6 @@ fn run(cli: args::Cli) -> anyhow::Result<output::Output> {
         config::Config::Paper(c) => paper::run(c),
         config::Config::Gap(c) => gap::run(c),
         config::Config::Params(c) => params::run(c),
+        config::Config::Leakdown(c) => leakdown::run(c),
     }
 }

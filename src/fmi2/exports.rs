@@ -310,6 +310,14 @@ unsafe fn instantiate(
     Ok(Box::new(Instance::new(logger)))
 }
 
+/// Why `fmi2Instantiate` made no instance.
+enum NotInstantiated {
+    /// An argument was refused: the reason, to be logged as `fmi2Error`.
+    Refused(String),
+    /// Already logged (a caught panic, reported as `fmi2Fatal`): nothing more to say.
+    Logged,
+}
+
 /// Creates an instance: checks the type (co-simulation), the GUID and the callbacks
 /// (`logger` may be NULL: no logging; the memory callbacks are accepted and never used) and
 /// copies the name. Returns NULL on failure, after logging why if there is a logger.
@@ -348,9 +356,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Ok(())
         };
         let backup = logger.clone();
-        let result = checked.and_then(|()| {
+        let result = checked.map_err(NotInstantiated::Refused).and_then(|()| {
             catch_unwind(AssertUnwindSafe(|| {
                 instantiate(logger, fmuType, fmuGUID, fmuResourceLocation)
+                    .map_err(NotInstantiated::Refused)
             }))
             .unwrap_or_else(|payload| {
                 backup.status(
@@ -360,20 +369,19 @@ pub unsafe extern "C" fn fmi2Instantiate(
                         panic_message(&*payload)
                     ),
                 );
-                Err(String::new())
+                Err(NotInstantiated::Logged)
             })
         });
         match result {
             Ok(instance) => Box::into_raw(instance) as fmi2Component,
-            Err(reason) => {
-                if !reason.is_empty() {
-                    backup.status(
-                        fmi2Status::fmi2Error,
-                        &format!("fmi2Instantiate: {}", reason),
-                    );
-                }
+            Err(NotInstantiated::Refused(reason)) => {
+                backup.status(
+                    fmi2Status::fmi2Error,
+                    &format!("fmi2Instantiate: {}", reason),
+                );
                 ptr::null_mut()
             }
+            Err(NotInstantiated::Logged) => ptr::null_mut(),
         }
     }))
     .unwrap_or(ptr::null_mut())

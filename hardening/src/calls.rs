@@ -26,17 +26,19 @@
 //! - After `fmi2Reset` every variable reads as in a new instance, bit for bit, and at the end
 //!   of a run every live instance is reset and must then reproduce a fresh instance's run
 //!   bit for bit.
-//! - Every instance and FMU state is freed at the end (a leak shows under LeakSanitizer or
-//!   valgrind).
+//! - An FMU state is used and freed only through the instance that made it: any other
+//!   instance refuses it (`fmi2Error`, naming it) and changes nothing; freeing an instance
+//!   frees its states.
+//! - Every instance and FMU state is freed at the end, some states by `fmi2FreeFMUstate`, the
+//!   others with their instance (a leak shows under LeakSanitizer or valgrind).
 //!
 //! Any violation is a panic with a description, which the fuzzer reports as a crash.
 
 use crate::host::{
-    boolean_vrs, callbacks, instance_of, real_vrs, state_of, Fmu, Message, Recorder, ERROR, OK,
-    WARNING,
+    boolean_vrs, callbacks, instance_of, real_vrs, state_of, states_of, Fmu, Message, Recorder,
+    ERROR, OK, WARNING,
 };
 use hydraulic_tensioner::fmi2::exports::*;
-use hydraulic_tensioner::fmi2::fmu_state::FmuState;
 use hydraulic_tensioner::fmi2::logging::Category;
 use hydraulic_tensioner::fmi2::state::State;
 use hydraulic_tensioner::fmi2::types::*;
@@ -875,6 +877,18 @@ struct Slot {
     flags: u32,
 }
 
+/// An FMU state in a state slot: its handle and the instance slot whose instance made it.
+/// The state belongs to that instance: only it may use or free it (any other refuses it),
+/// and freeing the instance frees it.
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    s: fmi2FMUstate,
+    owner: usize,
+}
+
+/// What an error about another instance's FMU state says.
+const FOREIGN: &str = "not a live FMU state of this instance";
+
 /// What a fresh instance reads and does: the reference of the reset checks.
 struct Fresh {
     reals: Vec<u64>,
@@ -938,7 +952,7 @@ fn fresh() -> &'static Fresh {
 /// Runs operations and checks the invariants; owns every instance, state and buffer.
 pub struct Runner {
     slots: Vec<Option<Slot>>,
-    states: Vec<fmi2FMUstate>,
+    states: Vec<Option<Held>>,
     buffers: Vec<Option<Vec<u8>>>,
     vars: Vec<&'static Variable>,
     /// What was done so far.
@@ -1033,7 +1047,7 @@ impl Runner {
         let _ = fresh();
         Runner {
             slots: (0..INSTANCES).map(|_| None).collect(),
-            states: vec![ptr::null_mut(); STATE_SLOTS],
+            states: vec![None; STATE_SLOTS],
             buffers: vec![None; BUFFERS],
             vars: variables::all().collect(),
             tally: Tally::default(),
@@ -1427,6 +1441,12 @@ impl Runner {
             self.tally.calls += 1;
             // SAFETY: live instance, freed once.
             unsafe { fmi2FreeInstance(slot.c) };
+            // Its states went with it.
+            for held in self.states.iter_mut() {
+                if held.is_some_and(|h| h.owner == idx) {
+                    *held = None;
+                }
+            }
         } else {
             // SAFETY: NULL is a no-op.
             unsafe { fmi2FreeInstance(ptr::null_mut()) };
@@ -1459,21 +1479,34 @@ impl Runner {
         }
     }
 
-    /// Frees `old` (if any), the state of a slot about to be overwritten, through instance
-    /// slot `inst`.
-    fn free_replaced(&self, inst: u8, mut old: fmi2FMUstate) {
-        if !old.is_null() {
-            // SAFETY: a live state of this FMU, freed once (its slot is overwritten next);
-            // `inst` holds a live instance (the call that replaces the state succeeded).
-            assert_eq!(
-                unsafe { fmi2FreeFMUstate(self.component(inst), &mut old) },
-                OK
-            );
+    /// Frees `old` (if any), the state of a slot about to be overwritten or emptied, through
+    /// the instance that owns it.
+    fn free_replaced(&self, old: Option<Held>) {
+        if let Some(mut held) = old {
+            let owner = self.slots[held.owner].as_ref();
+            let c = owner.expect("a state's instance outlives it").c;
+            // SAFETY: a live state of the live instance `c`, freed once (its slot is
+            // overwritten or emptied next).
+            assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut held.s) }, OK);
+            assert!(held.s.is_null());
         }
     }
 
-    fn stored_state(&self, slot: u8) -> fmi2FMUstate {
+    fn stored_state(&self, slot: u8) -> Option<Held> {
         self.states[slot as usize % STATE_SLOTS]
+    }
+
+    /// A call on instance slot `inst` with `held` must have been refused if the state belongs
+    /// to another instance.
+    fn check_owner(&self, inst: u8, held: Option<Held>, name: &str, status: fmi2Status) {
+        let idx = inst as usize % INSTANCES;
+        match held {
+            Some(h) if h.owner != idx && status != ERROR => self.fail(format!(
+                "{} in instance slot {} returned {:?} for a state of instance slot {}",
+                name, idx, status, h.owner
+            )),
+            _ => {}
+        }
     }
 
     /// Runs `ops` (checking every call), then [`Runner::finish`].
@@ -1495,22 +1528,10 @@ impl Runner {
                 self.check_reset_probe(i);
             }
         }
-        // FMU states need a component to be freed with.
-        let holder = if self.slots.iter().all(Option::is_none) {
-            self.instantiate(0, 0);
-            true
-        } else {
-            false
-        };
-        let c = self.slots.iter().flatten().next().expect("an instance").c;
-        for s in self.states.iter_mut() {
-            if !s.is_null() {
-                // SAFETY: a live state of this FMU, freed once.
-                assert_eq!(unsafe { fmi2FreeFMUstate(c, s) }, OK);
-                assert!(s.is_null());
-            }
-        }
-        let _ = holder;
+        // The first slot's state is freed by its instance, the others are left to
+        // fmi2FreeInstance: either way nothing may be left (the leak checks).
+        let first = self.states[0].take();
+        self.free_replaced(first);
         for i in 0..INSTANCES as u8 {
             self.free_instance(i);
         }
@@ -1937,42 +1958,51 @@ impl Runner {
             Op::GetState { inst, slot, reuse } => {
                 let k = *slot as usize % STATE_SLOTS;
                 let existing = self.states[k];
-                let mut s: fmi2FMUstate = if *reuse { existing } else { ptr::null_mut() };
-                let status = self.call(*inst, Call::GetFMUstate, &[], None, |c| {
-                    // SAFETY: out pointer to NULL or to a live state.
+                let given = if *reuse { existing } else { None };
+                let handle = given.map_or(ptr::null_mut(), |h| h.s);
+                let mut s = handle;
+                let hints = [FOREIGN.to_string()];
+                let status = self.call(*inst, Call::GetFMUstate, &hints, None, |c| {
+                    // SAFETY: out pointer to NULL or to a state handle (never read behind).
                     unsafe { fmi2GetFMUstate(c, &mut s) }
                 });
+                self.check_owner(*inst, given, "fmi2GetFMUstate", status);
                 if status == OK {
                     if s.is_null() {
                         self.fail("fmi2GetFMUstate OK but NULL".into());
                     }
                     if !*reuse {
-                        self.free_replaced(*inst, existing);
+                        self.free_replaced(existing);
                     }
-                    if *reuse && !existing.is_null() && s != existing {
+                    if !handle.is_null() && s != handle {
                         self.fail("fmi2GetFMUstate did not reuse the state given".into());
                     }
-                    self.states[k] = s;
-                } else if s != if *reuse { existing } else { ptr::null_mut() } {
+                    let owner = *inst as usize % INSTANCES;
+                    self.states[k] = Some(Held { s, owner });
+                } else if s != handle {
                     self.fail("a failed fmi2GetFMUstate changed its out argument".into());
                 }
             }
             Op::SetState { inst, slot, null } => {
-                let s = if *null {
-                    ptr::null_mut()
+                let held = if *null {
+                    None
                 } else {
                     self.stored_state(*slot)
                 };
-                let expected = if s.is_null() {
-                    None
-                } else {
-                    // SAFETY: live state.
-                    Some(unsafe { (*(s as *const FmuState)).core.state })
-                };
-                let status = self.call(*inst, Call::SetFMUstate, &[], None, |c| {
-                    // SAFETY: live state or NULL.
+                let s = held.map_or(ptr::null_mut(), |h| h.s);
+                // What the state holds, looked up in its own instance's table.
+                let expected = held.map(|h| {
+                    let owner = self.slots[h.owner].as_ref().expect("a live owner").c;
+                    // SAFETY: a live instance, no call in progress.
+                    let states = unsafe { states_of(owner) };
+                    states.get(h.s).expect("a live state").core.state
+                });
+                let hints = [FOREIGN.to_string()];
+                let status = self.call(*inst, Call::SetFMUstate, &hints, None, |c| {
+                    // SAFETY: a state handle (never read behind) or NULL.
                     unsafe { fmi2SetFMUstate(c, s) }
                 });
+                self.check_owner(*inst, held, "fmi2SetFMUstate", status);
                 let c = self.component(*inst);
                 if status == OK {
                     // SAFETY: live instance.
@@ -1988,16 +2018,22 @@ impl Runner {
             }
             Op::FreeState { inst, slot } => {
                 let k = *slot as usize % STATE_SLOTS;
-                let mut s = self.states[k];
-                let status = self.call(*inst, Call::FreeFMUstate, &[], None, |c| {
-                    // SAFETY: live state or NULL.
+                let held = self.states[k];
+                let handle = held.map_or(ptr::null_mut(), |h| h.s);
+                let mut s = handle;
+                let hints = [FOREIGN.to_string()];
+                let status = self.call(*inst, Call::FreeFMUstate, &hints, None, |c| {
+                    // SAFETY: a state handle (never read behind) or NULL.
                     unsafe { fmi2FreeFMUstate(c, &mut s) }
                 });
+                self.check_owner(*inst, held, "fmi2FreeFMUstate", status);
                 if status == OK {
                     if !s.is_null() {
                         self.fail("fmi2FreeFMUstate OK but the pointer is not NULL".into());
                     }
-                    self.states[k] = ptr::null_mut();
+                    self.states[k] = None;
+                } else if s != handle {
+                    self.fail("a failed fmi2FreeFMUstate changed its argument".into());
                 }
             }
             Op::Serialize {
@@ -2006,13 +2042,16 @@ impl Runner {
                 buf,
                 size,
             } => {
-                let s = self.stored_state(*slot);
+                let held = self.stored_state(*slot);
+                let s = held.map_or(ptr::null_mut(), |h| h.s);
                 let mut n: usize = usize::MAX;
                 let size_ptr: *mut usize = if *size == 5 { ptr::null_mut() } else { &mut n };
-                let status = self.call(*inst, Call::SerializedFMUstateSize, &[], None, |c| {
-                    // SAFETY: live state or NULL; out pointer or NULL.
+                let hints = [FOREIGN.to_string()];
+                let status = self.call(*inst, Call::SerializedFMUstateSize, &hints, None, |c| {
+                    // SAFETY: a state handle (never read behind) or NULL; out pointer or NULL.
                     unsafe { fmi2SerializedFMUstateSize(c, s, size_ptr) }
                 });
+                self.check_owner(*inst, held, "fmi2SerializedFMUstateSize", status);
                 if status != OK {
                     return;
                 }
@@ -2073,8 +2112,9 @@ impl Runner {
                     if s.is_null() {
                         self.fail("fmi2DeSerializeFMUstate OK but NULL".into());
                     }
-                    self.free_replaced(*inst, self.states[k]);
-                    self.states[k] = s;
+                    self.free_replaced(self.states[k]);
+                    let owner = *inst as usize % INSTANCES;
+                    self.states[k] = Some(Held { s, owner });
                 } else {
                     if !s.is_null() {
                         self.fail("a failed fmi2DeSerializeFMUstate returned a state".into());

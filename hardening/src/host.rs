@@ -7,6 +7,7 @@
 //! and the text as the one variadic argument (src/fmi2/logging.rs), so the callee receives
 //! the text as that parameter. src/fmi2/tests.rs does the same.
 
+pub use hydraulic_tensioner::fmi2::component::{instance_of, states_of};
 use hydraulic_tensioner::fmi2::exports::*;
 use hydraulic_tensioner::fmi2::instance::Instance;
 use hydraulic_tensioner::fmi2::state::State;
@@ -128,15 +129,6 @@ pub fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
     }
 }
 
-/// The live instance `c` itself (read-only).
-///
-/// # Safety
-/// `c` must be a live instance of this FMU with no call on it in progress while the
-/// reference is used.
-pub unsafe fn instance_of<'a>(c: fmi2Component) -> &'a Instance {
-    &*(c as *const Instance)
-}
-
 /// The actual state of the live instance `c`.
 ///
 /// # Safety
@@ -171,9 +163,16 @@ pub fn output_vrs() -> Vec<u32> {
 }
 
 /// An FMU state made by [`Fmu::get_state`] or [`Fmu::deserialize`]; free it with
-/// [`Fmu::free_state`] (of any instance).
+/// [`Fmu::free_state`] of the same instance (or leave it to the instance's free).
 #[derive(Debug)]
 pub struct SavedState(fmi2FMUstate);
+
+impl SavedState {
+    /// The handle the FMU gave.
+    pub fn handle(&self) -> fmi2FMUstate {
+        self.0
+    }
+}
 
 /// An instance with its own recorder; freed on drop.
 pub struct Fmu {
@@ -314,15 +313,24 @@ impl Fmu {
 
     /// `fmi2SetFMUstate`.
     pub fn set_state(&self, s: &SavedState) -> fmi2Status {
-        // SAFETY: a live state of this FMU.
+        // SAFETY: plain values; the FMU never reads behind a state handle.
         unsafe { fmi2SetFMUstate(self.c, s.0) }
     }
 
     /// Frees a state, which must succeed.
     pub fn free_state(&self, s: SavedState) {
         let mut p = s.0;
-        // SAFETY: a live state of this FMU, freed once (the handle is consumed).
+        // SAFETY: a valid out pointer; the handle is consumed.
         assert_eq!(unsafe { fmi2FreeFMUstate(self.c, &mut p) }, OK);
+    }
+
+    /// `fmi2FreeFMUstate` of a handle this instance must refuse (another instance's): the
+    /// status, and the handle as the call left it.
+    pub fn free_foreign_state(&self, s: &SavedState) -> (fmi2Status, fmi2FMUstate) {
+        let mut p = s.0;
+        // SAFETY: a valid out pointer; the FMU never reads behind a state handle.
+        let status = unsafe { fmi2FreeFMUstate(self.c, &mut p) };
+        (status, p)
     }
 
     /// The serialized bytes of a state, which must succeed.

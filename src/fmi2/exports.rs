@@ -14,8 +14,10 @@
 //! # Safety (every `unsafe` export)
 //! The arguments must be what the FMI 2.0 standard says they are: `c` NULL or a component
 //! returned by `fmi2Instantiate` and not yet freed, arrays valid for the given length, strings
-//! NUL-terminated, FMU states returned by this FMU and not yet freed. Calls on one instance
-//! must not overlap (the standard's rule); different instances are independent.
+//! NUL-terminated. Calls on one instance must not overlap (the standard's rule); different
+//! instances are independent. FMU-state handles need no such promise: each instance keeps
+//! its live states ([`FmuStates`](super::fmu_state::FmuStates)) and refuses, with
+//! `fmi2Error`, any other pointer (freed, another instance's, garbage) without reading it.
 //!
 //! Not provided (each returns `fmi2Error` with a message): directional derivatives, output
 //! derivatives, asynchronous steps (`fmi2CancelStep`, `fmi2GetStatus`, `fmi2GetStringStatus`,
@@ -25,6 +27,7 @@
 // The standard's function names.
 #![allow(non_snake_case, non_upper_case_globals)]
 
+use super::component::Component;
 use super::fmu_state::{self, FmuState};
 use super::instance::Instance;
 use super::logging::Logger;
@@ -104,14 +107,22 @@ fn guard<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
 where
     F: FnOnce(&mut Instance) -> Outcome,
 {
-    if c.is_null() {
-        return fmi2Status::fmi2Error;
-    }
-    // SAFETY: a non-NULL component is a live `Box<Instance>` from `fmi2Instantiate`, and
-    // calls on one instance do not overlap (module docs).
-    let inst = unsafe { &mut *(c as *mut Instance) };
+    guard_component(c, api, |component| body(&mut component.instance))
+}
+
+/// [`guard`] for the functions that also need the instance's FMU states.
+fn guard_component<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
+where
+    F: FnOnce(&mut Component) -> Outcome,
+{
+    // SAFETY: a non-NULL component is a live one from `fmi2Instantiate`, and calls on one
+    // instance do not overlap (module docs).
+    let component = match unsafe { Component::from_handle(c) } {
+        Some(component) => component,
+        None => return fmi2Status::fmi2Error,
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let now = inst.state();
+        let now = component.instance.state();
         if !now.is_in(api.mask) {
             return Err(format!(
                 "Illegal call sequence. The instance is in state {}; allowed in: {}.",
@@ -119,8 +130,9 @@ where
                 state::mask_names(api.mask)
             ));
         }
-        body(&mut *inst)
+        body(&mut *component)
     }));
+    let inst = &mut component.instance;
     match result {
         Ok(Ok(status)) => status,
         Ok(Err(reason)) => {
@@ -204,20 +216,6 @@ unsafe fn c_str<'a>(ptr: fmi2String, what: &'static str) -> Result<&'a str, Stri
         .map_err(|_| format!("{} is not UTF-8", what))
 }
 
-/// The FMU state behind `ptr`, if it is a live one of this FMU.
-///
-/// # Safety
-/// A non-NULL `ptr` must be an `fmi2FMUstate` returned by this FMU.
-unsafe fn fmu_state<'a>(ptr: fmi2FMUstate) -> Result<&'a mut FmuState, String> {
-    let state = (ptr as *mut FmuState)
-        .as_mut()
-        .ok_or_else(|| "FMUstate is NULL".to_string())?;
-    if !state.is_valid() {
-        return Err("FMUstate is not a live FMU state of this FMU (freed, or not from it)".into());
-    }
-    Ok(state)
-}
-
 fn status_kind_name(kind: fmi2StatusKind) -> String {
     match kind {
         fmi2DoStepStatus => "fmi2DoStepStatus".into(),
@@ -276,7 +274,7 @@ unsafe fn instantiate(
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
     fmuResourceLocation: fmi2String,
-) -> Result<Box<Instance>, String> {
+) -> Result<Box<Component>, String> {
     if fmuType != fmi2CoSimulation {
         return Err(format!(
             "expected fmuType fmi2CoSimulation ({}) but was {}{}: this FMU provides co-simulation only",
@@ -307,7 +305,7 @@ unsafe fn instantiate(
         CStr::from_ptr(fmuResourceLocation).to_string_lossy()
     };
     logger.event(|| format!("instantiated (resource location {} not needed)", location));
-    Ok(Box::new(Instance::new(logger)))
+    Ok(Box::new(Component::new(logger)))
 }
 
 /// Why `fmi2Instantiate` made no instance.
@@ -373,7 +371,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             })
         });
         match result {
-            Ok(instance) => Box::into_raw(instance) as fmi2Component,
+            Ok(component) => component.into_raw(),
             Err(NotInstantiated::Refused(reason)) => {
                 backup.status(
                     fmi2Status::fmi2Error,
@@ -387,7 +385,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
     .unwrap_or(ptr::null_mut())
 }
 
-/// Frees an instance (NULL: nothing to do). Allowed in every state.
+/// Frees an instance and the FMU states it still holds (NULL: nothing to do). Allowed in
+/// every state.
 ///
 /// # Safety
 /// See the module docs; `c` must not be used afterwards.
@@ -397,9 +396,16 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         return;
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let instance = Box::from_raw(c as *mut Instance);
-        instance.logger.event(|| "freed".into());
-        drop(instance);
+        let component = Component::from_raw(c);
+        let live = component.states.len();
+        component.instance.logger.event(|| {
+            if live == 0 {
+                "freed".into()
+            } else {
+                format!("freed, with the {} FMU states still live", live)
+            }
+        });
+        drop(component);
     }));
 }
 
@@ -613,7 +619,8 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
-/// Saves the instance into a new FMU state (`*FMUstate == NULL`) or into the given one.
+/// Saves the instance into a new FMU state (`*FMUstate == NULL`) or into the given one,
+/// which must be a live state of this instance.
 ///
 /// # Safety
 /// See the module docs.
@@ -622,12 +629,13 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, state::GET_FMU_STATE, |i| {
+    guard_component(c, state::GET_FMU_STATE, |comp| {
         let slot = out(FMUstate, "FMUstate")?;
+        let i = &comp.instance;
         if slot.is_null() {
-            *slot = Box::into_raw(Box::new(FmuState::new(i.core.clone()))) as fmi2FMUstate;
+            *slot = comp.states.insert(FmuState::new(i.core.clone()));
         } else {
-            fmu_state(*slot)?.core.clone_from(&i.core);
+            comp.states.get_mut(*slot)?.core.clone_from(&i.core);
         }
         i.logger
             .event(|| format!("FMU state saved at t = {} s", i.core.time));
@@ -635,14 +643,15 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     })
 }
 
-/// Restores a saved state (also the way out of `stepFailed`).
+/// Restores a live state of this instance (also the way out of `stepFailed`).
 ///
 /// # Safety
 /// See the module docs.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    guard(c, state::SET_FMU_STATE, |i| {
-        i.core.clone_from(&fmu_state(FMUstate)?.core);
+    guard_component(c, state::SET_FMU_STATE, |comp| {
+        let i = &mut comp.instance;
+        i.core.clone_from(&comp.states.get(FMUstate)?.core);
         i.logger.event(|| {
             format!(
                 "FMU state restored: t = {} s, state {}",
@@ -654,7 +663,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     })
 }
 
-/// Frees a saved state and sets `*FMUstate` to NULL (already NULL: nothing to do).
+/// Frees a live state of this instance and sets `*FMUstate` to NULL (already NULL: nothing
+/// to do).
 ///
 /// # Safety
 /// See the module docs.
@@ -663,13 +673,12 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, state::FREE_FMU_STATE, |_| {
+    guard_component(c, state::FREE_FMU_STATE, |comp| {
         let slot = out(FMUstate, "FMUstate")?;
         if slot.is_null() {
             return Ok(fmi2Status::fmi2OK);
         }
-        fmu_state(*slot)?.invalidate();
-        drop(Box::from_raw(*slot as *mut FmuState));
+        comp.states.free(*slot)?;
         *slot = ptr::null_mut();
         Ok(fmi2Status::fmi2OK)
     })
@@ -685,8 +694,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    guard(c, state::SERIALIZED_FMU_STATE_SIZE, |_| {
-        let bytes = fmu_state::serialize(fmu_state(FMUstate)?)?;
+    guard_component(c, state::SERIALIZED_FMU_STATE_SIZE, |comp| {
+        let bytes = fmu_state::serialize(comp.states.get(FMUstate)?)?;
         *out(size, "size")? = bytes.len();
         Ok(fmi2Status::fmi2OK)
     })
@@ -704,8 +713,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    guard(c, state::SERIALIZE_FMU_STATE, |_| {
-        let bytes = fmu_state::serialize(fmu_state(FMUstate)?)?;
+    guard_component(c, state::SERIALIZE_FMU_STATE, |comp| {
+        let bytes = fmu_state::serialize(comp.states.get(FMUstate)?)?;
         if size != bytes.len() {
             return Err(format!(
                 "size {} differs from the {} bytes fmi2SerializedFMUstateSize gives",
@@ -718,7 +727,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     })
 }
 
-/// Reads bytes written by `fmi2SerializeFMUstate` into a new FMU state; anything else
+/// Reads bytes written by `fmi2SerializeFMUstate` (by any instance) into a new FMU state of
+/// this instance; anything else
 /// (wrong magic, version, length, GUID, content) is an error saying what is wrong.
 ///
 /// # Safety
@@ -730,14 +740,14 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, state::DESERIALIZE_FMU_STATE, |_| {
+    guard_component(c, state::DESERIALIZE_FMU_STATE, |comp| {
         let slot = out(FMUstate, "FMUstate")?;
         let state = fmu_state::deserialize(slice(
             serializedState as *const u8,
             size,
             "serializedState",
         )?)?;
-        *slot = Box::into_raw(Box::new(state)) as fmi2FMUstate;
+        *slot = comp.states.insert(state);
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -939,12 +949,15 @@ mod tests {
     #[test]
     fn a_panic_becomes_fatal_and_only_free_remains() {
         let logger = Logger::new(None, ptr::null_mut(), CString::new("p").unwrap(), false);
-        let c = Box::into_raw(Box::new(Instance::new(logger))) as fmi2Component;
+        let c = Box::new(Component::new(logger)).into_raw();
         let status = guard(c, state::RESET, |_| panic!("boom"));
         assert_eq!(status, fmi2Status::fmi2Fatal);
         // SAFETY: `c` is the live instance made above.
         unsafe {
-            assert_eq!((*(c as *mut Instance)).state(), State::Fatal);
+            assert_eq!(
+                super::super::component::instance_of(c).state(),
+                State::Fatal
+            );
             assert_eq!(fmi2Reset(c), fmi2Status::fmi2Error);
             fmi2FreeInstance(c);
         }

@@ -3,8 +3,9 @@
 //! In memory an FMU state is a boxed clone of the instance's [`Core`] (parameters, inputs,
 //! time, and the [`Simulation`] with the integrator's internals: proposed step size,
 //! continuous extension, statistics), so restoring it and repeating a step reproduces the
-//! outputs bit for bit. The logger is not part of it: a state can be restored into any
-//! instance of this FMU.
+//! outputs bit for bit. The logger is not part of it. A state belongs to the instance that
+//! made it ([`FmuStates`]; `fmi2GetFMUstate`, `fmi2DeSerializeFMUstate`) and is used and
+//! freed through that instance only; its serialized bytes restore into any instance.
 //!
 //! Serialized, it is versioned bytes, never a memory image:
 //!
@@ -21,10 +22,12 @@
 
 use super::instance::{Core, Experiment, Inputs, StepJacobian};
 use super::state::State;
+use super::types::fmi2FMUstate;
 use crate::model::Outputs;
 use crate::simulation::{Simulation, SimulationState};
 use crate::variables::{self, Params, GUID};
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 
 /// First bytes of every serialized state of this FMU.
 pub const MAGIC: [u8; 8] = *b"HTFMUST\0";
@@ -37,15 +40,9 @@ pub const FORMAT_VERSION: u32 = 5;
 /// Bytes before the payload.
 pub const HEADER_LEN: usize = 20;
 
-/// Marks a live [`FmuState`] allocation, so that a pointer that is not one (or one already
-/// freed and overwritten) is refused rather than used.
-const TAG: u64 = 0x4854_5354_4154_4531;
-
-/// A saved FMU state, handed to the importer as `fmi2FMUstate`.
-#[repr(C)]
+/// A saved FMU state, handed to the importer as `fmi2FMUstate` by [`FmuStates`].
 #[derive(Clone, Debug)]
 pub struct FmuState {
-    tag: u64,
     /// The saved instance data.
     pub core: Core,
 }
@@ -53,18 +50,87 @@ pub struct FmuState {
 impl FmuState {
     /// A snapshot of `core`.
     pub fn new(core: Core) -> Self {
-        FmuState { tag: TAG, core }
+        FmuState { core }
+    }
+}
+
+/// The FMU states one instance has handed out and not yet freed: owned here, known to the
+/// importer by their addresses.
+///
+/// A handle the importer passes back is only ever compared with the addresses of the states
+/// held here, never dereferenced: a pointer that is not one of them (freed already, made by
+/// another instance, or no FMU state at all) is refused without reading the memory behind it.
+/// The states still held when the instance is freed are dropped with it. A handle freed and
+/// then given out again for a new state names the new state: memory-safe, though the
+/// importer's mistake.
+#[derive(Debug, Default)]
+pub struct FmuStates {
+    live: HashMap<usize, Box<FmuState>>,
+}
+
+impl FmuStates {
+    /// Takes ownership of `state` and returns its handle.
+    pub fn insert(&mut self, state: FmuState) -> fmi2FMUstate {
+        let mut boxed = Box::new(state);
+        // Only the address is kept: moving the box into the map does not move the state.
+        let handle = &mut *boxed as *mut FmuState as fmi2FMUstate;
+        self.live.insert(handle as usize, boxed);
+        handle
     }
 
-    /// Whether this is a live state of this FMU.
-    pub fn is_valid(&self) -> bool {
-        self.tag == TAG
+    /// The live state `handle`.
+    pub fn get(&self, handle: fmi2FMUstate) -> Result<&FmuState, String> {
+        match self.live.get(&key(handle)?) {
+            Some(state) => Ok(state),
+            None => Err(unknown(handle)),
+        }
     }
 
-    /// Marks the state as freed (just before it is dropped).
-    pub fn invalidate(&mut self) {
-        self.tag = 0;
+    /// The live state `handle`, to overwrite.
+    pub fn get_mut(&mut self, handle: fmi2FMUstate) -> Result<&mut FmuState, String> {
+        match self.live.get_mut(&key(handle)?) {
+            Some(state) => Ok(state),
+            None => Err(unknown(handle)),
+        }
     }
+
+    /// Frees the live state `handle`.
+    pub fn free(&mut self, handle: fmi2FMUstate) -> Result<(), String> {
+        match self.live.remove(&key(handle)?) {
+            Some(state) => {
+                drop(state);
+                Ok(())
+            }
+            None => Err(unknown(handle)),
+        }
+    }
+
+    /// How many states are live.
+    pub fn len(&self) -> usize {
+        self.live.len()
+    }
+
+    /// Whether no state is live.
+    pub fn is_empty(&self) -> bool {
+        self.live.is_empty()
+    }
+}
+
+/// The map key of a non-NULL handle: its address.
+fn key(handle: fmi2FMUstate) -> Result<usize, String> {
+    if handle.is_null() {
+        Err("FMUstate is NULL".into())
+    } else {
+        Ok(handle as usize)
+    }
+}
+
+/// Why `handle` is refused.
+fn unknown(handle: fmi2FMUstate) -> String {
+    format!(
+        "FMUstate {:p} is not a live FMU state of this instance (freed already, made by another instance, or not an FMU state); it was not used",
+        handle
+    )
 }
 
 /// The JSON payload.

@@ -5,6 +5,8 @@
 //! - [`exports`]: the `#[no_mangle] extern "C"` functions, one line each into one guard (NULL
 //!   checks, allowed-state check, `catch_unwind`, error logging, pointers to slices);
 //! - [`state`]: instance states as bit flags and one allowed-state mask per function;
+//! - [`component`]: what the `fmi2Component` handle points to, the instance with its live FMU
+//!   states;
 //! - [`instance`]: the safe instance (parameters, inputs, experiment, time, outputs cache,
 //!   the simulation, `doStep`);
 //! - [`fmu_state`]: saved FMU states and their versioned serialization;
@@ -19,6 +21,7 @@
 //! FMU state get/set and serialization; no directional derivatives (the step Jacobian is
 //! offered as outputs instead, `plunger.dF_ds` ...: docs/solver.md).
 
+pub mod component;
 pub mod exports;
 pub mod fmu_state;
 pub mod instance;

@@ -6,7 +6,9 @@
 //! for (x86-64, non-Apple AArch64) a variadic call passes its arguments exactly like a
 //! fixed-arity one, so the callee receives the `"%s"` argument as that parameter.
 
+use super::component::{instance_of, states_of};
 use super::exports::*;
+use super::fmu_state::FmuStates;
 use super::instance::{Inputs, Instance};
 use super::state::State;
 use super::types::*;
@@ -124,7 +126,12 @@ impl Fmu {
 
     fn instance(&self) -> &Instance {
         // SAFETY: `c` is a live instance; the test holds no other reference during the read.
-        unsafe { &*(self.c as *const Instance) }
+        unsafe { instance_of(self.c) }
+    }
+
+    fn states(&self) -> &FmuStates {
+        // SAFETY: as in `instance`.
+        unsafe { states_of(self.c) }
     }
 
     fn set(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
@@ -266,9 +273,20 @@ impl Fmu {
     }
 }
 
+impl Fmu {
+    /// Frees the instance now; its recorder, with the messages of the free, stays.
+    fn free(&mut self) -> &Recorder {
+        // SAFETY: `c` came from fmi2Instantiate and is freed once (NULL afterwards: drop
+        // then does nothing).
+        unsafe { fmi2FreeInstance(self.c) };
+        self.c = ptr::null_mut();
+        &self.recorder
+    }
+}
+
 impl Drop for Fmu {
     fn drop(&mut self) {
-        // SAFETY: `c` came from fmi2Instantiate and is freed once.
+        // SAFETY: `c` came from fmi2Instantiate and is freed once (NULL: a no-op).
         unsafe { fmi2FreeInstance(self.c) };
     }
 }
@@ -722,11 +740,20 @@ fn restoring_a_state_repeats_steps_bit_for_bit() {
     assert_eq!(fmu.set_state(saved), OK);
     assert_eq!(bits(&later), bits(&drive(&fmu, 400, 50)));
 
-    // A state restores into another instance too, and outputs read back at once.
+    // Another instance refuses the state; its serialized bytes restore there, and outputs
+    // read back at once.
     let other = Fmu::new();
-    assert_eq!(other.set_state(saved), OK);
+    assert_eq!(other.set_state(saved), ERROR);
+    assert!(other
+        .last_text()
+        .contains("not a live FMU state of this instance"));
+    assert_eq!(other.state(), State::Instantiated);
+    let (status, copy) = other.deserialize(&fmu.serialize(saved));
+    assert_eq!(status, OK, "{}", other.last_text());
+    assert_eq!(other.set_state(copy), OK);
     assert_eq!(other.state(), State::StepComplete);
     fmu.free_state(saved);
+    other.free_state(copy);
     let mut none: fmi2FMUstate = ptr::null_mut();
     // SAFETY: NULL state slot.
     assert_eq!(unsafe { fmi2FreeFMUstate(fmu.c, &mut none) }, OK);
@@ -751,13 +778,10 @@ fn serialized_states_round_trip_bit_for_bit_and_bad_bytes_are_refused() {
     assert_eq!(other.serialize(restored), bytes, "deterministic bytes");
     assert_eq!(other.set_state(restored), OK);
     // The simulation (integrator internals included) is identical.
-    // SAFETY: both states are live.
-    unsafe {
-        let a = &*(saved as *const super::fmu_state::FmuState);
-        let b = &*(restored as *const super::fmu_state::FmuState);
-        assert_eq!(a.core.simulation, b.core.simulation);
-        assert_eq!(a.core.inputs, b.core.inputs);
-    }
+    let a = &fmu.states().get(saved).unwrap().core;
+    let b = &other.states().get(restored).unwrap().core;
+    assert_eq!(a.simulation, b.simulation);
+    assert_eq!(a.inputs, b.inputs);
     assert_eq!(bits(&drive(&other, 300, 200)), bits(&expected));
 
     // Corrupted, truncated, padded, wrong version, wrong GUID, garbage.
@@ -830,6 +854,87 @@ fn serialized_states_round_trip_bit_for_bit_and_bad_bytes_are_refused() {
     assert_eq!(status, ERROR);
     fmu.free_state(saved);
     other.free_state(restored);
+}
+
+#[test]
+fn foreign_freed_and_wild_fmu_state_pointers_are_refused_without_being_read() {
+    let fmu = Fmu::new();
+    fmu.init();
+    drive(&fmu, 0, 20);
+    let other = Fmu::new();
+    other.init();
+    let theirs = other.get_state();
+    // `live` first: the freed state's address must not be handed out again below.
+    let live = fmu.get_state();
+    let freed = fmu.get_state();
+    fmu.free_state(freed);
+    let mut garbage = [0xa5u8; 64];
+    let pointers: [(fmi2FMUstate, &str); 5] = [
+        (theirs, "another instance's"),
+        (freed, "freed"),
+        (garbage.as_mut_ptr() as fmi2FMUstate, "garbage"),
+        (1 as fmi2FMUstate, "misaligned"),
+        (usize::MAX as fmi2FMUstate, "unmapped"),
+    ];
+    let time = fmu.instance().core.time;
+    for &(p, what) in &pointers {
+        fmu.clear();
+        let mut slot = p;
+        let mut size = 7usize;
+        let mut buffer = [0u8; 16];
+        let out = buffer.as_mut_ptr() as *mut fmi2Byte;
+        // SAFETY: valid out pointers and buffer; the state pointer is what the test is about.
+        let statuses = unsafe {
+            [
+                fmi2SetFMUstate(fmu.c, p),
+                fmi2GetFMUstate(fmu.c, &mut slot),
+                fmi2FreeFMUstate(fmu.c, &mut slot),
+                fmi2SerializedFMUstateSize(fmu.c, p, &mut size),
+                fmi2SerializeFMUstate(fmu.c, p, out, buffer.len()),
+            ]
+        };
+        assert_eq!(statuses, [ERROR; 5], "{}", what);
+        assert_eq!((slot, size, buffer), (p, 7, [0; 16]), "{}", what);
+        let messages = fmu.messages();
+        assert_eq!(messages.len(), 5, "{}: {:?}", what, messages);
+        for m in &messages {
+            assert_eq!(m.status, ERROR);
+            assert!(
+                m.text.contains("is not a live FMU state of this instance"),
+                "{}: {}",
+                what,
+                m.text
+            );
+        }
+    }
+    assert_eq!(
+        garbage, [0xa5; 64],
+        "nothing written through a foreign pointer"
+    );
+    // The instance and the other one go on as before.
+    assert_eq!(fmu.state(), State::StepComplete);
+    assert_eq!(fmu.instance().core.time, time);
+    assert_eq!(fmu.states().len(), 1);
+    assert_eq!(other.states().len(), 1);
+    assert_eq!(fmu.set_state(live), OK);
+    drive(&fmu, 20, 5);
+    assert_eq!(other.set_state(theirs), OK);
+    fmu.free_state(live);
+    other.free_state(theirs);
+}
+
+#[test]
+fn fmu_states_still_live_are_freed_with_the_instance() {
+    let mut fmu = Fmu::with_logging("keeps", true);
+    fmu.init();
+    let saved = fmu.get_state();
+    let (status, copy) = fmu.deserialize(&fmu.serialize(saved));
+    assert_eq!(status, OK);
+    assert_ne!(copy, saved);
+    assert_eq!(fmu.states().len(), 2);
+    let recorder = fmu.free();
+    let last = recorder.messages.borrow().last().cloned().unwrap();
+    assert_eq!(last.text, "freed, with the 2 FMU states still live");
 }
 
 #[test]

@@ -171,7 +171,9 @@ unsafe fn slice<'a, T>(ptr: *const T, n: size_t, what: &'static str) -> Result<&
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(format!("{}: length {} is impossible", what, n));
     }
-    Ok(std::slice::from_raw_parts(ptr, n))
+    // SAFETY: `ptr` is not NULL, so by the caller's contract it is aligned and valid for `n`
+    // reads while the slice is used; `n` elements fit in `isize::MAX` bytes (checked above).
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
 /// The writable array `ptr[0..n]`; NULL is fine only for `n == 0`.
@@ -192,7 +194,10 @@ unsafe fn slice_mut<'a, T>(
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(format!("{}: length {} is impossible", what, n));
     }
-    Ok(std::slice::from_raw_parts_mut(ptr, n))
+    // SAFETY: `ptr` is not NULL, so by the caller's contract it is aligned, valid for `n`
+    // writes and not aliased while the slice is used; `n` elements fit in `isize::MAX` bytes
+    // (checked above).
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
 
 /// The output argument `*ptr`.
@@ -200,7 +205,9 @@ unsafe fn slice_mut<'a, T>(
 /// # Safety
 /// A non-NULL `ptr` must be valid for writes while the reference is used.
 unsafe fn out<'a, T>(ptr: *mut T, what: &'static str) -> Result<&'a mut T, String> {
-    ptr.as_mut().ok_or_else(|| format!("{} is NULL", what))
+    // SAFETY: `as_mut` checks for NULL; a non-NULL `ptr` is aligned and valid for writes
+    // while the reference is used (the caller's contract).
+    unsafe { ptr.as_mut() }.ok_or_else(|| format!("{} is NULL", what))
 }
 
 /// The string argument `ptr`.
@@ -211,7 +218,9 @@ unsafe fn c_str<'a>(ptr: fmi2String, what: &'static str) -> Result<&'a str, Stri
     if ptr.is_null() {
         return Err(format!("{} is NULL", what));
     }
-    CStr::from_ptr(ptr)
+    // SAFETY: `ptr` is not NULL, so by the caller's contract it is NUL-terminated and valid
+    // while the reference is used.
+    unsafe { CStr::from_ptr(ptr) }
         .to_str()
         .map_err(|_| format!("{} is not UTF-8", what))
 }
@@ -259,16 +268,21 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const fmi2String,
 ) -> fmi2Status {
     guard(c, state::SET_DEBUG_LOGGING, |i| {
-        let pointers = slice(categories, nCategories, "categories")?;
+        // SAFETY: `categories` is NULL or `nCategories` readable string pointers (module docs).
+        let pointers = unsafe { slice(categories, nCategories, "categories") }?;
         let mut names = Vec::with_capacity(pointers.len());
         for &p in pointers {
-            names.push(c_str(p, "a category name")?);
+            // SAFETY: each category name is NULL or a NUL-terminated string (module docs).
+            names.push(unsafe { c_str(p, "a category name") }?);
         }
         ok(i.logger.set_debug_logging(loggingOn != fmi2False, &names))
     })
 }
 
 /// The instance data of `fmi2Instantiate` once its arguments are checked.
+///
+/// # Safety
+/// `fmuGUID` and `fmuResourceLocation` must each be NULL or NUL-terminated.
 unsafe fn instantiate(
     logger: Logger,
     fmuType: fmi2Type,
@@ -290,7 +304,8 @@ unsafe fn instantiate(
     if fmuGUID.is_null() {
         return Err(format!("expected GUID {} but was NULL", GUID));
     }
-    let guid = CStr::from_ptr(fmuGUID);
+    // SAFETY: not NULL, so NUL-terminated (the caller's contract).
+    let guid = unsafe { CStr::from_ptr(fmuGUID) };
     if guid.to_bytes() != GUID.as_bytes() {
         return Err(format!(
             "expected GUID {} but was {}",
@@ -302,7 +317,8 @@ unsafe fn instantiate(
     let location = if fmuResourceLocation.is_null() {
         "NULL".into()
     } else {
-        CStr::from_ptr(fmuResourceLocation).to_string_lossy()
+        // SAFETY: not NULL, so NUL-terminated (the caller's contract).
+        unsafe { CStr::from_ptr(fmuResourceLocation) }.to_string_lossy()
     };
     logger.event(|| format!("instantiated (resource location {} not needed)", location));
     Ok(Box::new(Component::new(logger)))
@@ -334,11 +350,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ) -> fmi2Component {
     let _ = visible; // no user interface to show
     catch_unwind(AssertUnwindSafe(|| {
-        let callbacks: Option<fmi2CallbackFunctions> = functions.as_ref().copied();
+        // SAFETY: `functions` is NULL or points to a valid struct (module docs), copied here.
+        let callbacks: Option<fmi2CallbackFunctions> = unsafe { functions.as_ref() }.copied();
         let name = if instanceName.is_null() {
             CString::new("(NULL instance name)").unwrap_or_default()
         } else {
-            CStr::from_ptr(instanceName).to_owned()
+            // SAFETY: not NULL, so NUL-terminated (module docs); copied here.
+            unsafe { CStr::from_ptr(instanceName) }.to_owned()
         };
         let logger = Logger::new(
             callbacks.and_then(|f| f.logger),
@@ -356,7 +374,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let backup = logger.clone();
         let result = checked.map_err(NotInstantiated::Refused).and_then(|()| {
             catch_unwind(AssertUnwindSafe(|| {
-                instantiate(logger, fmuType, fmuGUID, fmuResourceLocation)
+                // SAFETY: the GUID and the resource location are NULL or NUL-terminated
+                // (module docs).
+                unsafe { instantiate(logger, fmuType, fmuGUID, fmuResourceLocation) }
                     .map_err(NotInstantiated::Refused)
             }))
             .unwrap_or_else(|payload| {
@@ -396,7 +416,9 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         return;
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let component = Component::from_raw(c);
+        // SAFETY: `c` is not NULL, so a live component from `fmi2Instantiate` that the
+        // importer gives up here (module docs).
+        let component = unsafe { Component::from_raw(c) };
         let live = component.states.len();
         component.instance.logger.event(|| {
             if live == 0 {
@@ -486,7 +508,11 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     guard(c, state::GET_REAL, |i| {
-        ok(i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let values = unsafe { slice_mut(value, nvr, "value") }?;
+        ok(i.get_real(vrs, values))
     })
 }
 
@@ -502,11 +528,11 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     guard(c, state::GET_INTEGER, |_| {
-        slice_mut(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "Integer",
-        ))
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let _values = unsafe { slice_mut(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "Integer"))
     })
 }
 
@@ -522,7 +548,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     guard(c, state::GET_BOOLEAN, |i| {
-        ok(i.get_boolean(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let values = unsafe { slice_mut(value, nvr, "value") }?;
+        ok(i.get_boolean(vrs, values))
     })
 }
 
@@ -538,11 +568,11 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> fmi2Status {
     guard(c, state::GET_STRING, |_| {
-        slice_mut(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "String",
-        ))
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let _values = unsafe { slice_mut(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "String"))
     })
 }
 
@@ -559,7 +589,11 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     guard(c, state::SET_REAL, |i| {
-        ok(i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(i.set_real(vrs, values))
     })
 }
 
@@ -575,11 +609,11 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     guard(c, state::SET_INTEGER, |_| {
-        slice(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "Integer",
-        ))
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let _values = unsafe { slice(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "Integer"))
     })
 }
 
@@ -595,7 +629,11 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     guard(c, state::SET_BOOLEAN, |i| {
-        ok(i.set_boolean(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(i.set_boolean(vrs, values))
     })
 }
 
@@ -611,11 +649,11 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     guard(c, state::SET_STRING, |_| {
-        slice(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "String",
-        ))
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let _values = unsafe { slice(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "String"))
     })
 }
 
@@ -630,7 +668,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     guard_component(c, state::GET_FMU_STATE, |comp| {
-        let slot = out(FMUstate, "FMUstate")?;
+        // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
+        let slot = unsafe { out(FMUstate, "FMUstate") }?;
         let i = &comp.instance;
         if slot.is_null() {
             *slot = comp.states.insert(FmuState::new(i.core.clone()));
@@ -674,7 +713,8 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     guard_component(c, state::FREE_FMU_STATE, |comp| {
-        let slot = out(FMUstate, "FMUstate")?;
+        // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
+        let slot = unsafe { out(FMUstate, "FMUstate") }?;
         if slot.is_null() {
             return Ok(fmi2Status::fmi2OK);
         }
@@ -696,7 +736,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     guard_component(c, state::SERIALIZED_FMU_STATE_SIZE, |comp| {
         let bytes = fmu_state::serialize(comp.states.get(FMUstate)?)?;
-        *out(size, "size")? = bytes.len();
+        // SAFETY: `size` is NULL or a valid, unaliased out pointer (module docs).
+        *unsafe { out(size, "size") }? = bytes.len();
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -722,14 +763,17 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 bytes.len()
             ));
         }
-        slice_mut(serializedState as *mut u8, size, "serializedState")?.copy_from_slice(&bytes);
+        // SAFETY: `serializedState` is NULL or `size` writable bytes, not aliased (module
+        // docs).
+        let buffer = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
+        buffer.copy_from_slice(&bytes);
         Ok(fmi2Status::fmi2OK)
     })
 }
 
 /// Reads bytes written by `fmi2SerializeFMUstate` (by any instance) into a new FMU state of
-/// this instance; anything else
-/// (wrong magic, version, length, GUID, content) is an error saying what is wrong.
+/// this instance; anything else (wrong magic, version, length, GUID, content) is an error
+/// saying what is wrong.
 ///
 /// # Safety
 /// See the module docs.
@@ -741,12 +785,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     guard_component(c, state::DESERIALIZE_FMU_STATE, |comp| {
-        let slot = out(FMUstate, "FMUstate")?;
-        let state = fmu_state::deserialize(slice(
-            serializedState as *const u8,
-            size,
-            "serializedState",
-        )?)?;
+        // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
+        let slot = unsafe { out(FMUstate, "FMUstate") }?;
+        // SAFETY: `serializedState` is NULL or `size` readable bytes (module docs).
+        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
+        let state = fmu_state::deserialize(bytes)?;
         *slot = comp.states.insert(state);
         Ok(fmi2Status::fmi2OK)
     })
@@ -793,11 +836,13 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     guard(c, state::SET_REAL_INPUT_DERIVATIVES, |i| {
-        i.set_real_input_derivatives(
-            slice(vr, nvr, "vr")?,
-            slice(order, nvr, "order")?,
-            slice(value, nvr, "value")?,
-        )
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `order` is NULL or `nvr` readable orders (module docs).
+        let orders = unsafe { slice(order, nvr, "order") }?;
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let values = unsafe { slice(value, nvr, "value") }?;
+        i.set_real_input_derivatives(vrs, orders, values)
     })
 }
 
@@ -886,7 +931,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
         if s != fmi2LastSuccessfulTime {
             return not_provided(s, "only fmi2LastSuccessfulTime is a Real status");
         }
-        *out(value, "value")? = i.last_successful_time();
+        // SAFETY: `value` is NULL or a valid, unaliased out pointer (module docs).
+        *unsafe { out(value, "value") }? = i.last_successful_time();
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -921,7 +967,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
         if s != fmi2Terminated {
             return not_provided(s, "only fmi2Terminated is a Boolean status");
         }
-        *out(value, "value")? = fmi2False;
+        // SAFETY: `value` is NULL or a valid, unaliased out pointer (module docs).
+        *unsafe { out(value, "value") }? = fmi2False;
         Ok(fmi2Status::fmi2OK)
     })
 }

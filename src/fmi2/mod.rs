@@ -20,6 +20,11 @@
 //! step); `maxOutputDerivativeOrder = 0`; no asynchronous steps; memory callbacks never called;
 //! FMU state get/set and serialization; no directional derivatives (the step Jacobian is
 //! offered as outputs instead, `plunger.dF_ds` ...: docs/solver.md).
+//!
+//! Every unsafe operation stands in its own `unsafe { }` block with a `// SAFETY:` comment,
+//! also inside `unsafe fn`s (`unsafe_op_in_unsafe_fn`, denied for this module and below).
+
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod component;
 pub mod exports;

@@ -59,7 +59,9 @@ unsafe extern "C" fn record(
     format: fmi2String,
     text: fmi2String,
 ) {
-    let recorder = &*(env as *const Recorder);
+    // SAFETY: the environment is the `Recorder` that `callbacks` registered, alive for as
+    // long as any instance made with it.
+    let recorder = unsafe { &*(env as *const Recorder) };
     recorder.messages.borrow_mut().push(Message {
         instance: string(instance),
         status,

@@ -10,7 +10,7 @@
 #   no flag (by hand, ~7 min with the build on 2 cores, 85 s of it memcheck): a release build
 #     WITH debug info (CARGO_PROFILE_RELEASE_DEBUG: stacks with file:line) in its own target
 #     directory (VALGRIND_TARGET_DIR, default target/valgrind), and every test binary of the
-#     FMU crate (src/ unit tests, among them the C API tests of src/fmi2/tests.rs; tests/*.rs)
+#     FMU crate (src/ unit tests, among them the C API tests of src/fmi2/tests/; tests/*.rs)
 #     and of tensioner-hardening: random call sequences (PROPTEST_CASES, default 48), the fuzz
 #     corpus and regression replay, instantiate/free cycles, concurrency (8 threads x 4
 #     instances; 1000 steps each), the extreme-operation scenarios, the quick soak (0.2 s
@@ -26,7 +26,7 @@
 #     built just before (stacks then name functions, without file:line: rerun without
 #     --quick for those). It runs, picked by the test harness' name filters:
 #       - hydraulic_tensioner (lib unit tests), filter `fmi2::`: the C API tests
-#         (src/fmi2/tests.rs and the exports, logging and state unit tests);
+#         (src/fmi2/tests/ and the exports, logging and state unit tests);
 #       - every test binary of tensioner-hardening as above (call sequences with
 #         PROPTEST_CASES=48 instead of CI's 256, corpus and regression replay, lifecycle =
 #         the instantiate/free cycles, concurrency, quick soak, extreme scenarios) with

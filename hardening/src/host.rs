@@ -1,11 +1,9 @@
 //! A minimal FMI 2.0 importer over the exported functions of the rlib: an instance with a
 //! logger that records every message, and the few calls the scenario tests need.
 //!
-//! The recording logger has one fixed string parameter where the C type has `...`: on x86-64
-//! (the only target this crate is built for, see `lib.rs`) a variadic call passes its
-//! arguments exactly like a fixed-arity one, and the FMU always logs with the format `"%s"`
-//! and the text as the one variadic argument (src/fmi2/logging.rs), so the callee receives
-//! the text as that parameter. src/fmi2/tests.rs does the same.
+//! The recording logger is the library's unit tests' own (src/fmi2/tests/recorder.rs),
+//! compiled here as [`recorder`]: on x86-64 (the only target this crate is built for, see
+//! `lib.rs`) it receives the FMU's `"%s"` argument as a fixed parameter (its module docs).
 
 pub use hydraulic_tensioner::fmi2::component::{instance_of, states_of};
 use hydraulic_tensioner::fmi2::exports::*;
@@ -13,10 +11,15 @@ use hydraulic_tensioner::fmi2::instance::Instance;
 use hydraulic_tensioner::fmi2::state::State;
 use hydraulic_tensioner::fmi2::types::*;
 use hydraulic_tensioner::variables::{self, vr, Causality, VarType, GUID};
-use std::ffi::{CStr, CString};
-use std::os::raw::c_void;
+use std::ffi::CString;
 use std::ptr;
-use std::sync::Mutex;
+
+// The recorder's FMI 2.0 types (see recorder.rs).
+use hydraulic_tensioner::fmi2::types;
+
+#[path = "../../src/fmi2/tests/recorder.rs"]
+pub mod recorder;
+pub use recorder::{callbacks, Message, Recorder};
 
 /// `fmi2OK`.
 pub const OK: fmi2Status = fmi2Status::fmi2OK;
@@ -24,110 +27,6 @@ pub const OK: fmi2Status = fmi2Status::fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status::fmi2Warning;
 /// `fmi2Error`.
 pub const ERROR: fmi2Status = fmi2Status::fmi2Error;
-
-/// One message as the logger received it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Message {
-    /// Instance name passed back.
-    pub instance: String,
-    /// Status passed back.
-    pub status: fmi2Status,
-    /// Category name.
-    pub category: String,
-    /// The printf format (always "%s").
-    pub format: String,
-    /// The text (the "%s" argument).
-    pub text: String,
-}
-
-/// Collects the messages of one or more instances.
-#[derive(Default, Debug)]
-pub struct Recorder {
-    messages: Mutex<Vec<Message>>,
-}
-
-impl Recorder {
-    /// Every message so far.
-    pub fn messages(&self) -> Vec<Message> {
-        self.lock().clone()
-    }
-
-    /// Number of messages so far.
-    pub fn len(&self) -> usize {
-        self.lock().len()
-    }
-
-    /// Whether nothing was logged.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// Messages from index `from` on.
-    pub fn since(&self, from: usize) -> Vec<Message> {
-        self.lock()
-            .get(from..)
-            .map(<[_]>::to_vec)
-            .unwrap_or_default()
-    }
-
-    /// Forgets everything.
-    pub fn clear(&self) {
-        self.lock().clear();
-    }
-
-    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<Message>> {
-        self.messages.lock().unwrap_or_else(|e| e.into_inner())
-    }
-}
-
-fn string(p: fmi2String) -> String {
-    if p.is_null() {
-        return "(NULL)".into();
-    }
-    // SAFETY: the FMU passes NUL-terminated strings that outlive the call.
-    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-}
-
-unsafe extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    instance: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    format: fmi2String,
-    text: fmi2String,
-) {
-    let recorder = &*(env as *const Recorder);
-    recorder.lock().push(Message {
-        instance: string(instance),
-        status,
-        category: string(category),
-        format: string(format),
-        text: string(text),
-    });
-}
-
-type FixedLogger = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    fmi2String,
-);
-
-/// Callbacks logging into `recorder` (which must outlive every instance made with them).
-pub fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
-    // SAFETY: see the module docs (same calling convention for the arguments passed).
-    let logger =
-        unsafe { std::mem::transmute::<Option<FixedLogger>, fmi2CallbackLogger>(Some(record)) };
-    fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: recorder as *const Recorder as *mut c_void,
-    }
-}
 
 /// The actual state of the live instance `c`.
 ///

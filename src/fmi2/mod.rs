@@ -35,7 +35,7 @@ pub mod state;
 pub mod types;
 
 // The recording logger of the tests relies on variadic and fixed-arity calls passing their
-// arguments alike (tests.rs): true on these targets.
+// arguments alike (tests/recorder.rs): true on these targets.
 #[cfg(all(
     test,
     any(

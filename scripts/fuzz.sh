@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer target fuzz/fuzz_targets/api_calls.rs (random FMI call sequences on the
-# C API, AddressSanitizer + LeakSanitizer, the invariants of hardening/src/calls.rs) for a
+# C API, AddressSanitizer + LeakSanitizer, the invariants of hardening/src/calls/) for a
 # bounded time, from the committed seeds and regression inputs. New inputs go to a scratch
 # corpus (fuzz/target/corpus-work, kept between runs), never into the committed directories;
 # a crash is saved under fuzz/artifacts/api_calls/ and fails the run: minimize it

@@ -14,8 +14,10 @@
 //! # Safety (every `unsafe` export)
 //! The arguments must be what the FMI 2.0 standard says they are: `c` NULL or a component
 //! returned by `fmi2Instantiate` and not yet freed, arrays valid for the given length, strings
-//! NUL-terminated, FMU states returned by this FMU and not yet freed. Calls on one instance
-//! must not overlap (the standard's rule); different instances are independent.
+//! NUL-terminated. Calls on one instance must not overlap (the standard's rule); different
+//! instances are independent. FMU-state handles need no such promise: each instance keeps
+//! its live states ([`FmuStates`](super::fmu_state::FmuStates)) and refuses, with
+//! `fmi2Error`, any other pointer (freed, another instance's, garbage) without reading it.
 //!
 //! Not provided (each returns `fmi2Error` with a message): directional derivatives, output
 //! derivatives, asynchronous steps (`fmi2CancelStep`, `fmi2GetStatus`, `fmi2GetStringStatus`,
@@ -25,6 +27,7 @@
 // The standard's function names.
 #![allow(non_snake_case, non_upper_case_globals)]
 
+use super::component::Component;
 use super::fmu_state::{self, FmuState};
 use super::instance::Instance;
 use super::logging::Logger;
@@ -104,14 +107,22 @@ fn guard<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
 where
     F: FnOnce(&mut Instance) -> Outcome,
 {
-    if c.is_null() {
-        return fmi2Status::fmi2Error;
-    }
-    // SAFETY: a non-NULL component is a live `Box<Instance>` from `fmi2Instantiate`, and
-    // calls on one instance do not overlap (module docs).
-    let inst = unsafe { &mut *(c as *mut Instance) };
+    guard_component(c, api, |component| body(&mut component.instance))
+}
+
+/// [`guard`] for the functions that also need the instance's FMU states.
+fn guard_component<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
+where
+    F: FnOnce(&mut Component) -> Outcome,
+{
+    // SAFETY: a non-NULL component is a live one from `fmi2Instantiate`, and calls on one
+    // instance do not overlap (module docs).
+    let component = match unsafe { Component::from_handle(c) } {
+        Some(component) => component,
+        None => return fmi2Status::fmi2Error,
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let now = inst.state();
+        let now = component.instance.state();
         if !now.is_in(api.mask) {
             return Err(format!(
                 "Illegal call sequence. The instance is in state {}; allowed in: {}.",
@@ -119,8 +130,9 @@ where
                 state::mask_names(api.mask)
             ));
         }
-        body(&mut *inst)
+        body(&mut *component)
     }));
+    let inst = &mut component.instance;
     match result {
         Ok(Ok(status)) => status,
         Ok(Err(reason)) => {
@@ -159,7 +171,9 @@ unsafe fn slice<'a, T>(ptr: *const T, n: size_t, what: &'static str) -> Result<&
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(format!("{}: length {} is impossible", what, n));
     }
-    Ok(std::slice::from_raw_parts(ptr, n))
+    // SAFETY: `ptr` is not NULL, so by the caller's contract it is aligned and valid for `n`
+    // reads while the slice is used; `n` elements fit in `isize::MAX` bytes (checked above).
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
 /// The writable array `ptr[0..n]`; NULL is fine only for `n == 0`.
@@ -180,7 +194,10 @@ unsafe fn slice_mut<'a, T>(
     if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(format!("{}: length {} is impossible", what, n));
     }
-    Ok(std::slice::from_raw_parts_mut(ptr, n))
+    // SAFETY: `ptr` is not NULL, so by the caller's contract it is aligned, valid for `n`
+    // writes and not aliased while the slice is used; `n` elements fit in `isize::MAX` bytes
+    // (checked above).
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
 
 /// The output argument `*ptr`.
@@ -188,7 +205,9 @@ unsafe fn slice_mut<'a, T>(
 /// # Safety
 /// A non-NULL `ptr` must be valid for writes while the reference is used.
 unsafe fn out<'a, T>(ptr: *mut T, what: &'static str) -> Result<&'a mut T, String> {
-    ptr.as_mut().ok_or_else(|| format!("{} is NULL", what))
+    // SAFETY: `as_mut` checks for NULL; a non-NULL `ptr` is aligned and valid for writes
+    // while the reference is used (the caller's contract).
+    unsafe { ptr.as_mut() }.ok_or_else(|| format!("{} is NULL", what))
 }
 
 /// The string argument `ptr`.
@@ -199,23 +218,11 @@ unsafe fn c_str<'a>(ptr: fmi2String, what: &'static str) -> Result<&'a str, Stri
     if ptr.is_null() {
         return Err(format!("{} is NULL", what));
     }
-    CStr::from_ptr(ptr)
+    // SAFETY: `ptr` is not NULL, so by the caller's contract it is NUL-terminated and valid
+    // while the reference is used.
+    unsafe { CStr::from_ptr(ptr) }
         .to_str()
         .map_err(|_| format!("{} is not UTF-8", what))
-}
-
-/// The FMU state behind `ptr`, if it is a live one of this FMU.
-///
-/// # Safety
-/// A non-NULL `ptr` must be an `fmi2FMUstate` returned by this FMU.
-unsafe fn fmu_state<'a>(ptr: fmi2FMUstate) -> Result<&'a mut FmuState, String> {
-    let state = (ptr as *mut FmuState)
-        .as_mut()
-        .ok_or_else(|| "FMUstate is NULL".to_string())?;
-    if !state.is_valid() {
-        return Err("FMUstate is not a live FMU state of this FMU (freed, or not from it)".into());
-    }
-    Ok(state)
 }
 
 fn status_kind_name(kind: fmi2StatusKind) -> String {
@@ -261,22 +268,27 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const fmi2String,
 ) -> fmi2Status {
     guard(c, state::SET_DEBUG_LOGGING, |i| {
-        let pointers = slice(categories, nCategories, "categories")?;
+        // SAFETY: `categories` is NULL or `nCategories` readable string pointers (module docs).
+        let pointers = unsafe { slice(categories, nCategories, "categories") }?;
         let mut names = Vec::with_capacity(pointers.len());
         for &p in pointers {
-            names.push(c_str(p, "a category name")?);
+            // SAFETY: each category name is NULL or a NUL-terminated string (module docs).
+            names.push(unsafe { c_str(p, "a category name") }?);
         }
         ok(i.logger.set_debug_logging(loggingOn != fmi2False, &names))
     })
 }
 
 /// The instance data of `fmi2Instantiate` once its arguments are checked.
+///
+/// # Safety
+/// `fmuGUID` and `fmuResourceLocation` must each be NULL or NUL-terminated.
 unsafe fn instantiate(
     logger: Logger,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
     fmuResourceLocation: fmi2String,
-) -> Result<Box<Instance>, String> {
+) -> Result<Box<Component>, String> {
     if fmuType != fmi2CoSimulation {
         return Err(format!(
             "expected fmuType fmi2CoSimulation ({}) but was {}{}: this FMU provides co-simulation only",
@@ -292,7 +304,8 @@ unsafe fn instantiate(
     if fmuGUID.is_null() {
         return Err(format!("expected GUID {} but was NULL", GUID));
     }
-    let guid = CStr::from_ptr(fmuGUID);
+    // SAFETY: not NULL, so NUL-terminated (the caller's contract).
+    let guid = unsafe { CStr::from_ptr(fmuGUID) };
     if guid.to_bytes() != GUID.as_bytes() {
         return Err(format!(
             "expected GUID {} but was {}",
@@ -304,10 +317,19 @@ unsafe fn instantiate(
     let location = if fmuResourceLocation.is_null() {
         "NULL".into()
     } else {
-        CStr::from_ptr(fmuResourceLocation).to_string_lossy()
+        // SAFETY: not NULL, so NUL-terminated (the caller's contract).
+        unsafe { CStr::from_ptr(fmuResourceLocation) }.to_string_lossy()
     };
     logger.event(|| format!("instantiated (resource location {} not needed)", location));
-    Ok(Box::new(Instance::new(logger)))
+    Ok(Box::new(Component::new(logger)))
+}
+
+/// Why `fmi2Instantiate` made no instance.
+enum NotInstantiated {
+    /// An argument was refused: the reason, to be logged as `fmi2Error`.
+    Refused(String),
+    /// Already logged (a caught panic, reported as `fmi2Fatal`): nothing more to say.
+    Logged,
 }
 
 /// Creates an instance: checks the type (co-simulation), the GUID and the callbacks
@@ -328,11 +350,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ) -> fmi2Component {
     let _ = visible; // no user interface to show
     catch_unwind(AssertUnwindSafe(|| {
-        let callbacks: Option<fmi2CallbackFunctions> = functions.as_ref().copied();
+        // SAFETY: `functions` is NULL or points to a valid struct (module docs), copied here.
+        let callbacks: Option<fmi2CallbackFunctions> = unsafe { functions.as_ref() }.copied();
         let name = if instanceName.is_null() {
             CString::new("(NULL instance name)").unwrap_or_default()
         } else {
-            CStr::from_ptr(instanceName).to_owned()
+            // SAFETY: not NULL, so NUL-terminated (module docs); copied here.
+            unsafe { CStr::from_ptr(instanceName) }.to_owned()
         };
         let logger = Logger::new(
             callbacks.and_then(|f| f.logger),
@@ -348,9 +372,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Ok(())
         };
         let backup = logger.clone();
-        let result = checked.and_then(|()| {
+        let result = checked.map_err(NotInstantiated::Refused).and_then(|()| {
             catch_unwind(AssertUnwindSafe(|| {
-                instantiate(logger, fmuType, fmuGUID, fmuResourceLocation)
+                // SAFETY: the GUID and the resource location are NULL or NUL-terminated
+                // (module docs).
+                unsafe { instantiate(logger, fmuType, fmuGUID, fmuResourceLocation) }
+                    .map_err(NotInstantiated::Refused)
             }))
             .unwrap_or_else(|payload| {
                 backup.status(
@@ -360,26 +387,26 @@ pub unsafe extern "C" fn fmi2Instantiate(
                         panic_message(&*payload)
                     ),
                 );
-                Err(String::new())
+                Err(NotInstantiated::Logged)
             })
         });
         match result {
-            Ok(instance) => Box::into_raw(instance) as fmi2Component,
-            Err(reason) => {
-                if !reason.is_empty() {
-                    backup.status(
-                        fmi2Status::fmi2Error,
-                        &format!("fmi2Instantiate: {}", reason),
-                    );
-                }
+            Ok(component) => component.into_raw(),
+            Err(NotInstantiated::Refused(reason)) => {
+                backup.status(
+                    fmi2Status::fmi2Error,
+                    &format!("fmi2Instantiate: {}", reason),
+                );
                 ptr::null_mut()
             }
+            Err(NotInstantiated::Logged) => ptr::null_mut(),
         }
     }))
     .unwrap_or(ptr::null_mut())
 }
 
-/// Frees an instance (NULL: nothing to do). Allowed in every state.
+/// Frees an instance and the FMU states it still holds (NULL: nothing to do). Allowed in
+/// every state.
 ///
 /// # Safety
 /// See the module docs; `c` must not be used afterwards.
@@ -389,9 +416,18 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         return;
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let instance = Box::from_raw(c as *mut Instance);
-        instance.logger.event(|| "freed".into());
-        drop(instance);
+        // SAFETY: `c` is not NULL, so a live component from `fmi2Instantiate` that the
+        // importer gives up here (module docs).
+        let component = unsafe { Component::from_raw(c) };
+        let live = component.states.len();
+        component.instance.logger.event(|| {
+            if live == 0 {
+                "freed".into()
+            } else {
+                format!("freed, with the {} FMU states still live", live)
+            }
+        });
+        drop(component);
     }));
 }
 
@@ -472,7 +508,11 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     guard(c, state::GET_REAL, |i| {
-        ok(i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let values = unsafe { slice_mut(value, nvr, "value") }?;
+        ok(i.get_real(vrs, values))
     })
 }
 
@@ -488,11 +528,11 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     guard(c, state::GET_INTEGER, |_| {
-        slice_mut(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "Integer",
-        ))
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let _values = unsafe { slice_mut(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "Integer"))
     })
 }
 
@@ -508,7 +548,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     guard(c, state::GET_BOOLEAN, |i| {
-        ok(i.get_boolean(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let values = unsafe { slice_mut(value, nvr, "value") }?;
+        ok(i.get_boolean(vrs, values))
     })
 }
 
@@ -524,11 +568,11 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> fmi2Status {
     guard(c, state::GET_STRING, |_| {
-        slice_mut(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "String",
-        ))
+        // SAFETY: `value` is NULL or `nvr` writable values, not aliased (module docs).
+        let _values = unsafe { slice_mut(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "String"))
     })
 }
 
@@ -545,7 +589,11 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     guard(c, state::SET_REAL, |i| {
-        ok(i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(i.set_real(vrs, values))
     })
 }
 
@@ -561,11 +609,11 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     guard(c, state::SET_INTEGER, |_| {
-        slice(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "Integer",
-        ))
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let _values = unsafe { slice(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "Integer"))
     })
 }
 
@@ -581,7 +629,11 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     guard(c, state::SET_BOOLEAN, |i| {
-        ok(i.set_boolean(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let values = unsafe { slice(value, nvr, "value") }?;
+        ok(i.set_boolean(vrs, values))
     })
 }
 
@@ -597,15 +649,16 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     guard(c, state::SET_STRING, |_| {
-        slice(value, nvr, "value")?;
-        ok(Instance::no_variables_of_type(
-            slice(vr, nvr, "vr")?,
-            "String",
-        ))
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let _values = unsafe { slice(value, nvr, "value") }?;
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        ok(Instance::no_variables_of_type(vrs, "String"))
     })
 }
 
-/// Saves the instance into a new FMU state (`*FMUstate == NULL`) or into the given one.
+/// Saves the instance into a new FMU state (`*FMUstate == NULL`) or into the given one,
+/// which must be a live state of this instance.
 ///
 /// # Safety
 /// See the module docs.
@@ -614,12 +667,14 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, state::GET_FMU_STATE, |i| {
-        let slot = out(FMUstate, "FMUstate")?;
+    guard_component(c, state::GET_FMU_STATE, |comp| {
+        // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
+        let slot = unsafe { out(FMUstate, "FMUstate") }?;
+        let i = &comp.instance;
         if slot.is_null() {
-            *slot = Box::into_raw(Box::new(FmuState::new(i.core.clone()))) as fmi2FMUstate;
+            *slot = comp.states.insert(FmuState::new(i.core.clone()));
         } else {
-            fmu_state(*slot)?.core.clone_from(&i.core);
+            comp.states.get_mut(*slot)?.core.clone_from(&i.core);
         }
         i.logger
             .event(|| format!("FMU state saved at t = {} s", i.core.time));
@@ -627,14 +682,15 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     })
 }
 
-/// Restores a saved state (also the way out of `stepFailed`).
+/// Restores a live state of this instance (also the way out of `stepFailed`).
 ///
 /// # Safety
 /// See the module docs.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    guard(c, state::SET_FMU_STATE, |i| {
-        i.core.clone_from(&fmu_state(FMUstate)?.core);
+    guard_component(c, state::SET_FMU_STATE, |comp| {
+        let i = &mut comp.instance;
+        i.core.clone_from(&comp.states.get(FMUstate)?.core);
         i.logger.event(|| {
             format!(
                 "FMU state restored: t = {} s, state {}",
@@ -646,7 +702,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     })
 }
 
-/// Frees a saved state and sets `*FMUstate` to NULL (already NULL: nothing to do).
+/// Frees a live state of this instance and sets `*FMUstate` to NULL (already NULL: nothing
+/// to do).
 ///
 /// # Safety
 /// See the module docs.
@@ -655,13 +712,13 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, state::FREE_FMU_STATE, |_| {
-        let slot = out(FMUstate, "FMUstate")?;
+    guard_component(c, state::FREE_FMU_STATE, |comp| {
+        // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
+        let slot = unsafe { out(FMUstate, "FMUstate") }?;
         if slot.is_null() {
             return Ok(fmi2Status::fmi2OK);
         }
-        fmu_state(*slot)?.invalidate();
-        drop(Box::from_raw(*slot as *mut FmuState));
+        comp.states.free(*slot)?;
         *slot = ptr::null_mut();
         Ok(fmi2Status::fmi2OK)
     })
@@ -677,9 +734,10 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut size_t,
 ) -> fmi2Status {
-    guard(c, state::SERIALIZED_FMU_STATE_SIZE, |_| {
-        let bytes = fmu_state::serialize(fmu_state(FMUstate)?)?;
-        *out(size, "size")? = bytes.len();
+    guard_component(c, state::SERIALIZED_FMU_STATE_SIZE, |comp| {
+        let bytes = fmu_state::serialize(comp.states.get(FMUstate)?)?;
+        // SAFETY: `size` is NULL or a valid, unaliased out pointer (module docs).
+        *unsafe { out(size, "size") }? = bytes.len();
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -696,8 +754,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: size_t,
 ) -> fmi2Status {
-    guard(c, state::SERIALIZE_FMU_STATE, |_| {
-        let bytes = fmu_state::serialize(fmu_state(FMUstate)?)?;
+    guard_component(c, state::SERIALIZE_FMU_STATE, |comp| {
+        let bytes = fmu_state::serialize(comp.states.get(FMUstate)?)?;
         if size != bytes.len() {
             return Err(format!(
                 "size {} differs from the {} bytes fmi2SerializedFMUstateSize gives",
@@ -705,13 +763,17 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 bytes.len()
             ));
         }
-        slice_mut(serializedState as *mut u8, size, "serializedState")?.copy_from_slice(&bytes);
+        // SAFETY: `serializedState` is NULL or `size` writable bytes, not aliased (module
+        // docs).
+        let buffer = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
+        buffer.copy_from_slice(&bytes);
         Ok(fmi2Status::fmi2OK)
     })
 }
 
-/// Reads bytes written by `fmi2SerializeFMUstate` into a new FMU state; anything else
-/// (wrong magic, version, length, GUID, content) is an error saying what is wrong.
+/// Reads bytes written by `fmi2SerializeFMUstate` (by any instance) into a new FMU state of
+/// this instance; anything else (wrong magic, version, length, GUID, content) is an error
+/// saying what is wrong.
 ///
 /// # Safety
 /// See the module docs.
@@ -722,14 +784,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, state::DESERIALIZE_FMU_STATE, |_| {
-        let slot = out(FMUstate, "FMUstate")?;
-        let state = fmu_state::deserialize(slice(
-            serializedState as *const u8,
-            size,
-            "serializedState",
-        )?)?;
-        *slot = Box::into_raw(Box::new(state)) as fmi2FMUstate;
+    guard_component(c, state::DESERIALIZE_FMU_STATE, |comp| {
+        // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
+        let slot = unsafe { out(FMUstate, "FMUstate") }?;
+        // SAFETY: `serializedState` is NULL or `size` readable bytes (module docs).
+        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
+        let state = fmu_state::deserialize(bytes)?;
+        *slot = comp.states.insert(state);
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -775,11 +836,13 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     guard(c, state::SET_REAL_INPUT_DERIVATIVES, |i| {
-        i.set_real_input_derivatives(
-            slice(vr, nvr, "vr")?,
-            slice(order, nvr, "order")?,
-            slice(value, nvr, "value")?,
-        )
+        // SAFETY: `vr` is NULL or `nvr` readable value references (module docs).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `order` is NULL or `nvr` readable orders (module docs).
+        let orders = unsafe { slice(order, nvr, "order") }?;
+        // SAFETY: `value` is NULL or `nvr` readable values (module docs).
+        let values = unsafe { slice(value, nvr, "value") }?;
+        i.set_real_input_derivatives(vrs, orders, values)
     })
 }
 
@@ -868,7 +931,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
         if s != fmi2LastSuccessfulTime {
             return not_provided(s, "only fmi2LastSuccessfulTime is a Real status");
         }
-        *out(value, "value")? = i.last_successful_time();
+        // SAFETY: `value` is NULL or a valid, unaliased out pointer (module docs).
+        *unsafe { out(value, "value") }? = i.last_successful_time();
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -903,7 +967,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
         if s != fmi2Terminated {
             return not_provided(s, "only fmi2Terminated is a Boolean status");
         }
-        *out(value, "value")? = fmi2False;
+        // SAFETY: `value` is NULL or a valid, unaliased out pointer (module docs).
+        *unsafe { out(value, "value") }? = fmi2False;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -931,12 +996,15 @@ mod tests {
     #[test]
     fn a_panic_becomes_fatal_and_only_free_remains() {
         let logger = Logger::new(None, ptr::null_mut(), CString::new("p").unwrap(), false);
-        let c = Box::into_raw(Box::new(Instance::new(logger))) as fmi2Component;
+        let c = Box::new(Component::new(logger)).into_raw();
         let status = guard(c, state::RESET, |_| panic!("boom"));
         assert_eq!(status, fmi2Status::fmi2Fatal);
         // SAFETY: `c` is the live instance made above.
         unsafe {
-            assert_eq!((*(c as *mut Instance)).state(), State::Fatal);
+            assert_eq!(
+                super::super::component::instance_of(c).state(),
+                State::Fatal
+            );
             assert_eq!(fmi2Reset(c), fmi2Status::fmi2Error);
             fmi2FreeInstance(c);
         }

@@ -5,6 +5,8 @@
 //! - [`exports`]: the `#[no_mangle] extern "C"` functions, one line each into one guard (NULL
 //!   checks, allowed-state check, `catch_unwind`, error logging, pointers to slices);
 //! - [`state`]: instance states as bit flags and one allowed-state mask per function;
+//! - [`component`]: what the `fmi2Component` handle points to, the instance with its live FMU
+//!   states;
 //! - [`instance`]: the safe instance (parameters, inputs, experiment, time, outputs cache,
 //!   the simulation, `doStep`);
 //! - [`fmu_state`]: saved FMU states and their versioned serialization;
@@ -18,7 +20,13 @@
 //! step); `maxOutputDerivativeOrder = 0`; no asynchronous steps; memory callbacks never called;
 //! FMU state get/set and serialization; no directional derivatives (the step Jacobian is
 //! offered as outputs instead, `plunger.dF_ds` ...: docs/solver.md).
+//!
+//! Every unsafe operation stands in its own `unsafe { }` block with a `// SAFETY:` comment,
+//! also inside `unsafe fn`s (`unsafe_op_in_unsafe_fn`, denied for this module and below).
 
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub mod component;
 pub mod exports;
 pub mod fmu_state;
 pub mod instance;
@@ -27,7 +35,7 @@ pub mod state;
 pub mod types;
 
 // The recording logger of the tests relies on variadic and fixed-arity calls passing their
-// arguments alike (tests.rs): true on these targets.
+// arguments alike (tests/recorder.rs): true on these targets.
 #[cfg(all(
     test,
     any(
@@ -36,6 +44,3 @@ pub mod types;
     )
 ))]
 mod tests;
-
-#[cfg(test)]
-mod force_driven_tests;

@@ -2,9 +2,9 @@
 //! FMU carrying the plunger's mass against the displacement-driven FMU with the mass in the
 //! host, on the coupling test loop of docs/coupling.md; and its refusals.
 
-use super::instance::Instance;
-use super::logging::Logger;
-use super::types::{fmi2False, fmi2True};
+use crate::fmi2::instance::Instance;
+use crate::fmi2::logging::Logger;
+use crate::fmi2::types::{fmi2False, fmi2True};
 use crate::variables::vr;
 use std::f64::consts::PI;
 use std::ffi::CString;
@@ -218,14 +218,14 @@ fn force_driven_refusals() {
         assert!(t < 1.0, "a pull of 1 MN never left the range");
     };
     assert!(e.contains("plunger.FExt"), "{}", e);
-    assert_eq!(fmu.state(), super::state::State::StepFailed);
+    assert_eq!(fmu.state(), crate::fmi2::state::State::StepFailed);
 }
 
 /// An FMU state of a force-driven instance restores its motion exactly: the repeated step
 /// gives bit-identical outputs.
 #[test]
 fn force_driven_state_round_trip() {
-    use super::fmu_state::{deserialize, serialize, FmuState};
+    use crate::fmi2::fmu_state::{deserialize, serialize, FmuState};
     let mut fmu = instance();
     start(&mut fmu, true, 0.05);
     let step = |fmu: &mut Instance, t: f64| {

@@ -22,6 +22,7 @@
 //!   the first step `plunger.dF_ds` is the parameter `spring.k`).
 //!
 //! std only (the FMU crate builds with rustc 1.63); the writer below escapes every attribute.
+//! Over 500 lines with its tests, which check the generated XML against the table line by line.
 
 use crate::variables::{self, Causality, VarType, Variability, Variable, GUID, MODEL_IDENTIFIER};
 use std::fmt::Write;

@@ -24,9 +24,10 @@
 //! source: `params/table1.json` is generated that way (`tensioner params --write`).
 //!
 //! This module does no I/O: callers read and write the text.
+//! Over 500 lines with its tests (every refusal of a bad file has one), which are half of it.
 
 use crate::model::Operating;
-use crate::variables::{self, Causality, ParamError, Params, VarType, Variable, PARAMETERS};
+use crate::variables::{self, vr, Causality, ParamError, Params, VarType, Variable, PARAMETERS};
 use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -37,9 +38,6 @@ pub const DESCRIPTION_KEY: &str = "description";
 
 /// Fields an entry object may have.
 const ENTRY_FIELDS: &[&str] = &["value", "unit", "source", "description"];
-
-/// The inputs a parameter set may carry: the operating point.
-const OPERATING_KEYS: &[&str] = &["supply.p", "oil.T"];
 
 /// Source written for a value that differs from the table's start value when the set does not
 /// say where it comes from.
@@ -188,14 +186,14 @@ impl From<ParamError> for ParamFileError {
 
 /// The operating point of the FMU's start values (`supply.p`, `oil.T` of the input table).
 pub fn start_operating() -> Operating {
-    let start = |name: &str| {
-        variables::by_name(name)
+    let start = |r: u32| {
+        variables::by_vr(r)
             .and_then(|v| v.start)
             .expect("supply.p and oil.T are inputs with start values")
     };
     Operating {
-        supply_p: start("supply.p"),
-        temperature: start("oil.T"),
+        supply_p: start(vr::SUPPLY_P),
+        temperature: start(vr::OIL_T),
     }
 }
 
@@ -251,9 +249,9 @@ impl ParamSet {
             }
             let var = settable(key)?;
             let entry = Entry::parse(var, value)?;
-            match var.name {
-                "supply.p" => set.supply_p = Some(entry.value),
-                "oil.T" => set.oil_t = Some(entry.value),
+            match var.vr {
+                vr::SUPPLY_P => set.supply_p = Some(entry.value),
+                vr::OIL_T => set.oil_t = Some(entry.value),
                 _ => {}
             }
             if var.causality == Causality::Input {
@@ -295,9 +293,9 @@ impl ParamSet {
 
     /// The value of a parameter, or of `supply.p` / `oil.T` if the set carries it.
     pub fn value(&self, var: &Variable) -> Option<f64> {
-        match var.name {
-            "supply.p" => self.supply_p,
-            "oil.T" => self.oil_t,
+        match var.vr {
+            vr::SUPPLY_P => self.supply_p,
+            vr::OIL_T => self.oil_t,
             _ => self.params.get(var.vr),
         }
     }
@@ -310,10 +308,7 @@ impl ParamSet {
         if let Some(d) = &self.description {
             lines.push(format!("  {}: {}", json_str(DESCRIPTION_KEY), json_str(d)));
         }
-        let operating = OPERATING_KEYS
-            .iter()
-            .map(|name| variables::by_name(name).expect("operating inputs are in the table"));
-        for var in operating.chain(PARAMETERS.iter()) {
+        for var in variables::operating_inputs().chain(PARAMETERS.iter()) {
             let value = match self.value(var) {
                 Some(v) => v,
                 None => continue,
@@ -356,7 +351,7 @@ fn settable(key: &str) -> Result<&'static Variable, ParamFileError> {
     };
     match var.causality {
         Causality::Parameter => Ok(var),
-        Causality::Input if OPERATING_KEYS.contains(&var.name) => Ok(var),
+        Causality::Input if variables::OPERATING.contains(&var.vr) => Ok(var),
         Causality::Input => Err(ParamFileError::NotSettable {
             key: key.into(),
             reason: "is an input driven by the experiment; of the inputs a parameter set may \
@@ -470,7 +465,7 @@ pub fn closest_name(key: &str) -> Option<&'static str> {
     };
     let k = norm(key);
     let candidates = variables::all()
-        .filter(|v| v.causality == Causality::Parameter || OPERATING_KEYS.contains(&v.name))
+        .filter(|v| v.causality == Causality::Parameter || variables::OPERATING.contains(&v.vr))
         .map(|v| v.name)
         .chain(std::iter::once(DESCRIPTION_KEY));
     let (best, dist) = candidates

@@ -4,6 +4,9 @@
 //! Everything else derives from it: the [`Params`] struct the physics reads, get/set by value
 //! reference in the FMU, the keys of the parameter JSON files and `modelDescription.xml`.
 //! Value references are written out explicitly so that a reordering never renumbers them.
+//!
+//! Long because it is the table: some 60 rows with their descriptions and sources, kept in
+//! one file so that each fact is written once.
 
 use serde::{Deserialize, Serialize};
 
@@ -505,6 +508,16 @@ pub const STEP_JACOBIAN: [u32; 6] = [
     vr::PLUNGER_DFMEAN_DS,
     vr::PLUNGER_DFMEAN_DV,
 ];
+
+/// The inputs a parameter set may carry and a rig holds constant: the operating point.
+pub const OPERATING: [u32; 2] = [vr::SUPPLY_P, vr::OIL_T];
+
+/// The rows of [`OPERATING`].
+pub fn operating_inputs() -> impl Iterator<Item = &'static Variable> {
+    OPERATING
+        .iter()
+        .map(|&r| by_vr(r).expect("the operating inputs are in the table"))
+}
 
 /// Every variable, in the order of `modelDescription.xml`: inputs, outputs, parameters.
 pub fn all() -> impl Iterator<Item = &'static Variable> {

@@ -3,6 +3,8 @@
 //! settings, every point of a sweep or a paper comparison and the output destinations are
 //! read and checked here, in the order the messages name them; a command's `run` then only
 //! does its work.
+//!
+//! Over 500 lines: one checked configuration per command, with the tests of the refusals.
 
 use crate::args::{
     Command, ExperimentArgs, GapArgs, LeakdownArgs, ModelArgs, NumericsArgs, PaperArgs, ParamsArgs,

@@ -34,10 +34,7 @@ pub fn table(set: &ParamSet) -> String {
         ("display", Align::Right),
         ("source", Align::Left),
     ]);
-    let operating = ["supply.p", "oil.T"]
-        .iter()
-        .filter_map(|n| variables::by_name(n));
-    for var in operating.chain(PARAMETERS.iter()) {
+    for var in variables::operating_inputs().chain(PARAMETERS.iter()) {
         let value = match set.value(var) {
             Some(v) => v,
             None => continue,

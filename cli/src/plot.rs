@@ -3,6 +3,9 @@
 //! `docs/validation.md` (`tools/`, through this crate's library). Text is drawn with a DejaVu
 //! Sans subset compiled into the binary (`cli/assets/`), so plots look the same with or
 //! without system fonts.
+//!
+//! About 800 lines: the figure model, the legend placement and both back ends (SVG, PNG) with
+//! their tests; each figure's content lives with its command.
 
 use anyhow::{anyhow, bail, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};

@@ -12,7 +12,7 @@ use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::param_file::closest_name;
 use hydraulic_tensioner::rig::{self, LoopSample, RigResult, RigSettings};
 use hydraulic_tensioner::simulation::check_operating;
-use hydraulic_tensioner::variables::{Variable, PARAMETERS};
+use hydraulic_tensioner::variables::{self, vr, Variable, PARAMETERS};
 use hydraulic_tensioner::Params;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -41,14 +41,25 @@ pub struct Point {
     pub settings: RigSettings,
 }
 
+/// The operating input `r` of the variable table (its name, unit and display unit are the
+/// table's).
+fn operating(r: u32) -> &'static Variable {
+    variables::by_vr(r).expect("the operating inputs are in the table")
+}
+
+/// The display unit the table gives `v`, if any.
+fn table_display(v: &Variable) -> Option<DisplayUnit> {
+    v.display_unit.and_then(|d| DisplayUnit::new(v.unit, d))
+}
+
 impl Target {
     /// The target called `name`: a parameter's FMI name or one of the pseudo-parameters.
     pub fn parse(name: &str) -> Result<Self> {
         Ok(match name {
             "amplitude" => Target::Amplitude,
             "frequency" => Target::Frequency,
-            "oil.T" => Target::OilT,
-            "supply.p" => Target::SupplyP,
+            _ if name == operating(vr::OIL_T).name => Target::OilT,
+            _ if name == operating(vr::SUPPLY_P).name => Target::SupplyP,
             _ => match PARAMETERS.iter().find(|v| v.name == name) {
                 Some(v) => Target::Param(v),
                 None => {
@@ -73,8 +84,8 @@ impl Target {
             Target::Param(v) => v.name,
             Target::Amplitude => "amplitude",
             Target::Frequency => "frequency",
-            Target::OilT => "oil.T",
-            Target::SupplyP => "supply.p",
+            Target::OilT => operating(vr::OIL_T).name,
+            Target::SupplyP => operating(vr::SUPPLY_P).name,
         }
     }
 
@@ -84,19 +95,19 @@ impl Target {
             Target::Param(v) => v.unit,
             Target::Amplitude => "m",
             Target::Frequency => "Hz",
-            Target::OilT => "K",
-            Target::SupplyP => "Pa",
+            Target::OilT => operating(vr::OIL_T).unit,
+            Target::SupplyP => operating(vr::SUPPLY_P).unit,
         }
     }
 
     /// Friendlier unit for tables and plots, if any.
     pub fn display(&self) -> Option<DisplayUnit> {
         match self {
-            Target::Param(v) => v.display_unit.and_then(|d| DisplayUnit::new(v.unit, d)),
+            Target::Param(v) => table_display(v),
             Target::Amplitude => DisplayUnit::new("m", "mm"),
             Target::Frequency => None,
-            Target::OilT => DisplayUnit::new("K", "degC"),
-            Target::SupplyP => DisplayUnit::new("Pa", "MPa"),
+            Target::OilT => table_display(operating(vr::OIL_T)),
+            Target::SupplyP => table_display(operating(vr::SUPPLY_P)),
         }
     }
 

@@ -23,6 +23,10 @@
 //! derivatives, asynchronous steps (`fmi2CancelStep`, `fmi2GetStatus`, `fmi2GetStringStatus`,
 //! `fmi2GetIntegerStatus`). `fmi2GetRealStatus(fmi2LastSuccessfulTime)` and
 //! `fmi2GetBooleanStatus(fmi2Terminated)` (always false) answer.
+//!
+//! Its length (about 1000 lines) is the C API's: one short function per FMI 2.0 function, each
+//! with the contract it keeps; split, the one list a reader checks against the standard would
+//! be scattered.
 
 // The standard's function names.
 #![allow(non_snake_case, non_upper_case_globals)]

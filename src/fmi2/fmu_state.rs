@@ -20,8 +20,10 @@
 //! numbers are written shortest-round-trip and read back exactly (serde_json's
 //! `float_roundtrip`), so a deserialized state is bit-identical to the saved one.
 
-use super::instance::{Core, Experiment, Inputs, StepJacobian};
+use super::inputs::Inputs;
+use super::instance::{Core, Experiment};
 use super::state::State;
+use super::step::StepJacobian;
 use super::types::fmi2FMUstate;
 use crate::model::Outputs;
 use crate::plant::{Plant, PlantState};

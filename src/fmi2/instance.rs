@@ -4,19 +4,18 @@
 //! An [`Instance`] is its [`Logger`] (name, callback, enabled categories: kept by `fmi2Reset`)
 //! plus a [`Core`]: everything `fmi2Reset` throws away and an FMU state saves. The core holds
 //! the parameters and inputs as set, the experiment setup, the current communication point,
-//! and after `fmi2ExitInitializationMode` the [`Simulation`] (model plus integrator, plain
-//! data: a clone is a complete snapshot).
+//! and after `fmi2ExitInitializationMode` the [`Plant`] (model plus integrator, plain data: a
+//! clone is a complete snapshot). The inputs and the output map are in [`super::inputs`], what
+//! a communication step does to the plant in [`super::step`].
 //!
 //! Rules worth knowing (the C API docs in `exports.rs` repeat them per function):
 //! - A rejected call (bad value, unknown reference, wrong state) changes nothing: a multi-value
 //!   set is checked completely before anything is stored. Only a step whose integration fails
 //!   moves the instance to `stepFailed`; `fmi2SetFMUstate` or `fmi2Reset` get it out again.
-//! - Inputs over a communication step: `plunger.s = s0 + v0 tau (+ a0 tau^2 / 2)` with `s0`,
-//!   `v0` the values of `plunger.s`, `plunger.v` at the start of the step and `a0` the first
-//!   derivative of `plunger.v` from `fmi2SetRealInputDerivatives` (for this one step; 0 if not
-//!   set). `supply.p` and `oil.T` are held. After the step `plunger.s` and `plunger.v` read
-//!   back as that motion's values at the step's end, so an importer that sets them only now
-//!   and then still gets a continuous stroke.
+//! - Inputs over a communication step: [`super::inputs`]. After the step `plunger.s` and
+//!   `plunger.v` read back as the motion's values at the step's end (the held motion's, or the
+//!   force-driven plunger's state), so an importer that sets them only now and then still gets
+//!   a continuous stroke.
 //! - Outputs are computed lazily: a set marks them stale and the next get recomputes them at
 //!   the current time with the inputs now set (the force depends directly on the stroke).
 //!   Before `fmi2ExitInitializationMode` they are those of the start state: chamber at supply
@@ -25,19 +24,24 @@
 //!   (the integrator stops on it), after `currentCommunicationPoint` was checked against the
 //!   instance's time; the instance therefore follows the importer's own time grid and cannot
 //!   drift from it.
+//!
+//! About 700 lines: one method per FMI call that reaches the instance, with its checks; the
+//! step's physics, the inputs and the outputs map live in the two sibling modules.
 
+use super::inputs::{output_of, Inputs};
 use super::logging::Logger;
 use super::state::{self, State};
+use super::step::{
+    advance, apply_inputs, check_force_driven_motion, check_motion, coupling_hint,
+    start_simulation, StepJacobian,
+};
 use super::types::{fmi2Boolean, fmi2False, fmi2Status, fmi2True};
-use crate::force_driven::ForceDrivenSimulation;
-use crate::model::plunger_motion::HostForce;
-use crate::model::tensioner::{N, Z};
+use crate::model::tensioner::Z;
 use crate::model::validity::Validity;
-use crate::model::{chamber, plunger, BallMode, Excitation, Operating, Outputs};
+use crate::model::{chamber, BallMode, Outputs};
 use crate::model_description::DEFAULT_TOLERANCE;
 use crate::plant::Plant;
-use crate::simulation::Simulation;
-use crate::solver::{Sensitivity, StepOutcome};
+use crate::solver::Sensitivity;
 use crate::variables::{self, vr, Causality, Params, VarType, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -53,209 +57,6 @@ pub const TIME_ABSOLUTE_TOLERANCE: f64 = 1e-13;
 pub fn is_close(a: f64, b: f64) -> bool {
     let d = (a - b).abs();
     d <= TIME_ABSOLUTE_TOLERANCE || d <= TIME_RELATIVE_TOLERANCE * a.abs().max(b.abs())
-}
-
-/// Number of inputs: the rows of [`variables::INPUTS`].
-pub const INPUT_COUNT: usize = variables::INPUTS.len();
-
-/// Position of input `r` in [`variables::INPUTS`] (a compile-time error if it is not one).
-const fn input_index(r: u32) -> usize {
-    let mut i = 0;
-    while i < INPUT_COUNT {
-        if variables::INPUTS[i].vr == r {
-            return i;
-        }
-        i += 1;
-    }
-    panic!("not an input of the variable table")
-}
-
-const S: usize = input_index(vr::PLUNGER_S);
-const V: usize = input_index(vr::PLUNGER_V);
-const SUPPLY_P: usize = input_index(vr::SUPPLY_P);
-const OIL_T: usize = input_index(vr::OIL_T);
-const FEXT: usize = input_index(vr::PLUNGER_FEXT);
-const DFEXT_DS: usize = input_index(vr::PLUNGER_DFEXT_DS);
-const DFEXT_DV: usize = input_index(vr::PLUNGER_DFEXT_DV);
-
-/// The inputs as last set (or as extrapolated to the end of the last step), one value per
-/// row of [`variables::INPUTS`], in its order: the table is the only map from value
-/// references to inputs.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
-    values: [f64; INPUT_COUNT],
-}
-
-impl Inputs {
-    /// The start values of the variable table.
-    pub fn start() -> Self {
-        let mut values = [0.0; INPUT_COUNT];
-        for (value, var) in values.iter_mut().zip(variables::INPUTS) {
-            *value = var.start.unwrap_or(0.0);
-        }
-        Inputs { values }
-    }
-
-    /// The input with value reference `r`.
-    pub fn get(&self, r: u32) -> Option<f64> {
-        variables::INPUTS
-            .iter()
-            .position(|var| var.vr == r)
-            .map(|i| self.values[i])
-    }
-
-    fn slot(&mut self, r: u32) -> Option<&mut f64> {
-        let i = variables::INPUTS.iter().position(|var| var.vr == r)?;
-        Some(&mut self.values[i])
-    }
-
-    /// `plunger.s` (m).
-    pub fn s(&self) -> f64 {
-        self.values[S]
-    }
-
-    /// `plunger.v` (m/s).
-    pub fn v(&self) -> f64 {
-        self.values[V]
-    }
-
-    /// Sets `plunger.s` and `plunger.v` (the motion at a step's end).
-    fn set_motion(&mut self, s: f64, v: f64) {
-        self.values[S] = s;
-        self.values[V] = v;
-    }
-
-    /// Supply pressure and temperature.
-    pub fn operating(&self) -> Operating {
-        Operating {
-            supply_p: self.values[SUPPLY_P],
-            temperature: self.values[OIL_T],
-        }
-    }
-
-    /// The host's force over a step from `t0` at stroke `s0`, velocity `v0`, its time rate
-    /// `rate` (force-driven mode).
-    fn host_force(&self, t0: f64, s0: f64, v0: f64, rate: f64) -> HostForce {
-        HostForce {
-            t0,
-            s0,
-            v0,
-            f0: self.values[FEXT],
-            df_dt: rate,
-            df_ds: self.values[DFEXT_DS],
-            df_dv: self.values[DFEXT_DV],
-        }
-    }
-}
-
-/// The output `r` of `o`, if it is one of the outputs at a time (the map from value
-/// references to the model's outputs; the model knows no value references).
-fn output_of(o: &Outputs, r: u32) -> Option<f64> {
-    Some(match r {
-        vr::PLUNGER_F => o.force,
-        vr::CHAMBER_P => o.pressure,
-        vr::LEAKAGE_Q => o.leakage_flow,
-        vr::CHECK_VALVE_Q => o.check_valve_flow,
-        vr::CHECK_VALVE_X => o.ball_lift,
-        vr::CHECK_VALVE_V => o.ball_velocity,
-        vr::RELIEF_Q => o.relief_flow,
-        vr::CHAMBER_V => o.volume,
-        vr::OIL_BULK_MODULUS => o.bulk_modulus,
-        vr::OIL_MU => o.mu,
-        vr::OIL_RHO => o.rho,
-        vr::OIL_FREE_AIR => o.free_air,
-        vr::PLUNGER_STROKE => o.stroke,
-        vr::PLUNGER_VELOCITY => o.velocity,
-        _ => return None,
-    })
-}
-
-/// The Jacobian of the last communication step from `t` to `t + h` with respect to the
-/// inputs it held, `plunger.s` and `plunger.v` at `t` (docs/solver.md, "The communication
-/// step's Jacobian" and "The mean force over a communication step"): the outputs
-/// `plunger.dF_ds`, `plunger.dF_dv`, `chamber.dp_ds`, `chamber.dp_dv`, `plunger.dFMean_ds`,
-/// `plunger.dFMean_dv`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StepJacobian {
-    /// `d plunger.F(t+h) / d plunger.s(t)` (N/m).
-    pub df_ds: f64,
-    /// `d plunger.F(t+h) / d plunger.v(t)` (N s/m).
-    pub df_dv: f64,
-    /// `d chamber.p(t+h) / d plunger.s(t)` (Pa/m).
-    pub dp_ds: f64,
-    /// `d chamber.p(t+h) / d plunger.v(t)` (Pa s/m).
-    pub dp_dv: f64,
-    /// `d plunger.FMean / d plunger.s(t)` (N/m).
-    pub df_mean_ds: f64,
-    /// `d plunger.FMean / d plunger.v(t)` (N s/m).
-    pub df_mean_dv: f64,
-}
-
-impl StepJacobian {
-    /// A step of length `tau` with the sensitivities of the chamber pressure at its end,
-    /// `dp_ds`, `dp_dv`, and of its mean over the step, `dpm_ds`, `dpm_dv`: the spring's direct
-    /// terms (`F = F0 + k s(t+h) + (p - p_a) A`, `s(t+h) = s + v tau + ...`; the mean stroke
-    /// `s + v tau/2 + ...`) plus the pressure's.
-    pub fn of_step(
-        params: &Params,
-        tau: f64,
-        dp_ds: f64,
-        dp_dv: f64,
-        dpm_ds: f64,
-        dpm_dv: f64,
-    ) -> Self {
-        let area = plunger::area(params.plunger_r);
-        StepJacobian {
-            df_ds: params.spring_k + area * dp_ds,
-            df_dv: params.spring_k * tau + area * dp_dv,
-            dp_ds,
-            dp_dv,
-            df_mean_ds: params.spring_k + area * dpm_ds,
-            df_mean_dv: params.spring_k * 0.5 * tau + area * dpm_dv,
-        }
-    }
-
-    /// While `stepJacobian.enabled` is false: not computed, zero.
-    pub const OFF: StepJacobian = StepJacobian {
-        df_ds: 0.0,
-        df_dv: 0.0,
-        dp_ds: 0.0,
-        dp_dv: 0.0,
-        df_mean_ds: 0.0,
-        df_mean_dv: 0.0,
-    };
-
-    /// Before the first step: the limit of a step of zero length.
-    pub fn before_first_step(params: &Params) -> Self {
-        Self::of_step(params, 0.0, 0.0, 0.0, 0.0, 0.0)
-    }
-
-    /// The output with value reference `r`, if it is one of these.
-    pub fn by_vr(&self, r: u32) -> Option<f64> {
-        Some(match r {
-            vr::PLUNGER_DF_DS => self.df_ds,
-            vr::PLUNGER_DF_DV => self.df_dv,
-            vr::CHAMBER_DP_DS => self.dp_ds,
-            vr::CHAMBER_DP_DV => self.dp_dv,
-            vr::PLUNGER_DFMEAN_DS => self.df_mean_ds,
-            vr::PLUNGER_DFMEAN_DV => self.df_mean_dv,
-            _ => return None,
-        })
-    }
-
-    /// Whether every value is finite.
-    pub fn is_finite(&self) -> bool {
-        [
-            self.df_ds,
-            self.df_dv,
-            self.dp_ds,
-            self.dp_dv,
-            self.df_mean_ds,
-            self.df_mean_dv,
-        ]
-        .iter()
-        .all(|x| x.is_finite())
-    }
 }
 
 /// What `fmi2SetupExperiment` said.
@@ -331,121 +132,6 @@ impl Default for Core {
             f_max: None,
         }
     }
-}
-
-/// What a refused motion usually means when a host is coupled to the FMU, and what to try:
-/// a stroke or velocity far out of range comes from a coupled host gone unstable, most often
-/// an explicit coupling whose step does not resolve the body's oscillation on the oil column.
-/// Names the column's present stiffness `k = spring.k + A^2 E_Res / V` and the largest stable
-/// explicit step `2 sqrt(m / k)` for a 0.1 kg body (a centred difference of a mass on a spring).
-fn coupling_hint(params: &Params, o: &Outputs) -> String {
-    let area = plunger::area(params.plunger_r);
-    let k = params.spring_k + area * area * o.bulk_modulus / o.volume;
-    format!(
-        "; if a coupled host produced this motion, it has probably gone numerically unstable: \
-         the oil column is now a spring of {:.3e} N/m, so an explicit coupling of a body of \
-         reduced mass m is stable only for communication steps below about 2 sqrt(m / k) \
-         ({:.1e} s for 0.1 kg): use shorter steps, or couple implicitly with the step \
-         Jacobian (stepJacobian.enabled = true, outputs plunger.dF_ds and plunger.dF_dv; \
-         docs/coupling.md)",
-        k,
-        2.0 * (0.1 / k).sqrt()
-    )
-}
-
-/// The plunger motion over a step of length `h` from `inputs` with acceleration `a0`:
-/// `Err` if the stroke reaches a non-positive chamber volume anywhere on it, or if the stroke
-/// or the velocity leave their input ranges (the values at the step's end become the inputs,
-/// and an FMU state holding them must deserialize again).
-fn check_motion(params: &Params, inputs: &Inputs, a0: f64, h: f64) -> Result<(), String> {
-    let s_at = |tau: f64| inputs.s() + tau * (inputs.v() + 0.5 * a0 * tau);
-    let mut s_max = inputs.s().max(s_at(h));
-    let mut s_min = inputs.s().min(s_at(h));
-    if a0 != 0.0 {
-        let vertex = -inputs.v() / a0;
-        if vertex > 0.0 && vertex < h {
-            s_max = s_max.max(s_at(vertex));
-            s_min = s_min.min(s_at(vertex));
-        }
-    }
-    let held = || {
-        format!(
-            "over this step the held motion (plunger.v = {} m/s, acceleration {} m/s2) reaches",
-            inputs.v(),
-            a0
-        )
-    };
-    chamber::check_stroke(params, s_max).map_err(|e| format!("{} {}", held(), e))?;
-    for (r, value) in [
-        (vr::PLUNGER_S, s_min),
-        (vr::PLUNGER_S, s_max),
-        (vr::PLUNGER_V, inputs.v() + a0 * h),
-    ] {
-        if let Some(var) = variables::by_vr(r) {
-            var.range
-                .check(value)
-                .map_err(|reason| format!("{} {}: {}", held(), var.name, reason))?;
-        }
-    }
-    Ok(())
-}
-
-/// Hands the inputs to `plant` for the coming step: the operating point, and the motion
-/// (prescribed) or the host's force (force-driven) from its current time on, the latter with
-/// the time rate `f_rate` of `plunger.FExt`.
-fn apply_inputs(
-    plant: &mut Plant,
-    inputs: &Inputs,
-    a0: f64,
-    f_rate: f64,
-) -> Result<Option<Excitation>, String> {
-    plant
-        .set_operating(inputs.operating())
-        .map_err(|e| e.to_string())?;
-    Ok(match plant {
-        Plant::Prescribed(sim) => {
-            let excitation = Excitation::Polynomial {
-                t0: sim.time(),
-                s0: inputs.s(),
-                v0: inputs.v(),
-                a0,
-            };
-            sim.set_excitation(excitation);
-            Some(excitation)
-        }
-        Plant::ForceDriven(sim) => {
-            let host = inputs.host_force(sim.time(), sim.stroke(), sim.velocity(), f_rate);
-            sim.set_host_force(host);
-            None
-        }
-    })
-}
-
-/// The start state from the current parameters and inputs.
-fn start_simulation(core: &Core) -> Result<Plant, String> {
-    let params = &core.params;
-    chamber::check_stroke(params, core.inputs.s())?;
-    let t0 = core.experiment.start_time;
-    let (s0, v0) = (core.inputs.s(), core.inputs.v());
-    let operating = core.inputs.operating();
-    let tolerance = core.experiment.tolerance;
-    if Params::flag(params.plunger_force_driven) {
-        if Params::flag(params.step_jacobian_enabled) {
-            return Err("stepJacobian.enabled and plunger.forceDriven are both true: the step Jacobian describes the response to a prescribed stroke, which a force-driven plunger does not have; a force-driven host gives its own linearisation in plunger.dFExt_ds and plunger.dFExt_dv instead".into());
-        }
-        let sim = ForceDrivenSimulation::new(params, operating, s0, v0, t0, tolerance)
-            .map_err(|e| e.to_string())?;
-        return Ok(Plant::ForceDriven(sim));
-    }
-    let excitation = Excitation::Polynomial {
-        t0,
-        s0,
-        v0,
-        a0: 0.0,
-    };
-    let sim =
-        Simulation::new(params, operating, excitation, t0, tolerance).map_err(|e| e.to_string())?;
-    Ok(Plant::Prescribed(sim))
 }
 
 fn unknown(r: u32) -> String {
@@ -995,74 +681,6 @@ impl Instance {
     pub fn last_successful_time(&self) -> f64 {
         self.core.time
     }
-}
-
-/// Most integrator steps (accepted and rejected) one `fmi2DoStep` may take: about a second
-/// of computing. It bounds the time an importer waits on a single call (a communication step
-/// of 1e300 s at rest would otherwise never return, the check ball chattering on its seat
-/// some 500 times a second with the start values); the usual 1e-6 to 1e-3 s steps take
-/// a few at most. Deterministic, unlike a clock.
-pub const MAX_INTEGRATOR_STEPS_PER_DO_STEP: u64 = 500_000;
-
-/// Integrates `plant` to `t_end` within [`MAX_INTEGRATOR_STEPS_PER_DO_STEP`], adding to `q`
-/// the integral of the chamber pressure (prescribed motion) or of the force on the guide
-/// (force-driven), raising `f_max` to the largest force at the integrator's steps, and
-/// carrying the state's sensitivity `sens` to the step's held stroke and velocity if there is
-/// one (prescribed motion only).
-fn advance(
-    plant: &mut Plant,
-    t_end: f64,
-    q: &mut f64,
-    mut sens: Option<&mut Sensitivity<N, 2>>,
-    f_max: &mut f64,
-) -> Result<(), String> {
-    let work = |p: &Plant| p.stats().steps + p.stats().rejected;
-    let start = work(plant);
-    while plant.time() < t_end {
-        let step = match (&mut *plant, sens.as_mut()) {
-            (Plant::Prescribed(sim), Some(sens)) => sim.step_with_sensitivity(t_end, q, sens),
-            (Plant::Prescribed(sim), None) => sim.step_with_quadrature(t_end, q),
-            (Plant::ForceDriven(sim), _) => sim.step_with_quadrature(t_end, q),
-        };
-        let outcome = step.map_err(|e| e.to_string())?;
-        *f_max = f_max.max(plant.force());
-        if outcome == StepOutcome::StopReached {
-            break;
-        }
-        if work(plant) - start >= MAX_INTEGRATOR_STEPS_PER_DO_STEP {
-            return Err(format!(
-                "the communication step needs more than {} integrator steps (reached t = {} s); use shorter communication steps",
-                MAX_INTEGRATOR_STEPS_PER_DO_STEP,
-                plant.time()
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// A force-driven plunger must stay where an FMU state can hold it: its stroke and velocity
-/// within the ranges of `plunger.s` and `plunger.v`, its chamber not crushed. Leaving them
-/// means the host's force has gone far beyond a tensioner's (a diverging host).
-fn check_force_driven_motion(plant: &Plant) -> Result<(), String> {
-    let sim = match plant {
-        Plant::ForceDriven(sim) => sim,
-        Plant::Prescribed(_) => return Ok(()),
-    };
-    let hint = "; the host's force (plunger.FExt) has driven the plunger out of a tensioner's working range: check its sign (positive pushes the plunger in) and magnitude, and the host's stability";
-    for (r, value) in [
-        (vr::PLUNGER_S, sim.stroke()),
-        (vr::PLUNGER_V, sim.velocity()),
-    ] {
-        if let Some(var) = variables::by_vr(r) {
-            var.range.check(value).map_err(|reason| {
-                format!(
-                    "the plunger left the range of {}: {}{}",
-                    var.name, reason, hint
-                )
-            })?;
-        }
-    }
-    chamber::check_stroke(sim.params(), sim.stroke()).map_err(|e| format!("{}{}", e, hint))
 }
 
 fn ball_name(mode: BallMode) -> &'static str {

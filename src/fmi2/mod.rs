@@ -29,9 +29,11 @@
 pub mod component;
 pub mod exports;
 pub mod fmu_state;
+pub mod inputs;
 pub mod instance;
 pub mod logging;
 pub mod state;
+pub mod step;
 pub mod types;
 
 // The recording logger of the tests relies on variadic and fixed-arity calls passing their

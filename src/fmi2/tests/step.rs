@@ -3,7 +3,7 @@
 
 use super::harness::*;
 use crate::fmi2::exports::*;
-use crate::fmi2::instance::Inputs;
+use crate::fmi2::inputs::Inputs;
 use crate::fmi2::state::State;
 use crate::fmi2::types::*;
 use crate::rig::{self, RigSettings};

@@ -1,5 +1,8 @@
 //! The text of `docs/validation.md`: one function per section, in the order of the file, each
 //! writing its heading, prose and tables from the runs made in `main` ([`Doc`]).
+//!
+//! About 1200 lines because the report is: it is docs/validation.md's text, section by
+//! section; what it computes lives in `main` and in the tools library.
 
 use super::{
     amp_label, quantity_label, varied, varied_value, Check, Effect, AMPLITUDES, PLUNGER_END_WALL,

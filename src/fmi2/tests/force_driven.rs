@@ -258,3 +258,43 @@ fn force_driven_state_round_trip() {
     assert!(first[0] > S_EQUILIBRIUM, "{:?}", first);
     assert!(first[2] >= first[3], "{:?}", first);
 }
+
+/// Every output of the table reads a finite value in both interfaces after a step, and
+/// `plunger.stroke`, `plunger.velocity` are the stroke and velocity the FMU computed with:
+/// the held motion's end when prescribed, the state when force-driven.
+#[test]
+fn every_output_reads_in_both_interfaces() {
+    let outputs: Vec<u32> = crate::variables::OUTPUTS.iter().map(|v| v.vr).collect();
+    for force_driven in [false, true] {
+        let mut fmu = instance();
+        start(&mut fmu, force_driven, 0.05);
+        if force_driven {
+            fmu.set_real(&[vr::PLUNGER_FEXT], &[300.0]).unwrap();
+        } else {
+            fmu.set_real(&[vr::PLUNGER_V], &[0.02]).unwrap();
+        }
+        fmu.do_step(0.0, 1e-4).unwrap();
+        let mut values = vec![0.0; outputs.len()];
+        fmu.get_real(&outputs, &mut values).unwrap();
+        assert!(values.iter().all(|x| x.is_finite()), "{:?}", values);
+        let mut motion = [0.0; 4];
+        fmu.get_real(
+            &[
+                vr::PLUNGER_S,
+                vr::PLUNGER_V,
+                vr::PLUNGER_STROKE,
+                vr::PLUNGER_VELOCITY,
+            ],
+            &mut motion,
+        )
+        .unwrap();
+        assert_eq!(motion[0], motion[2]);
+        assert_eq!(motion[1], motion[3]);
+        if force_driven {
+            // 300 N against 53 N at rest: the plunger moved in.
+            assert!(motion[2] > S_EQUILIBRIUM && motion[3] > 0.0, "{:?}", motion);
+        } else {
+            assert_eq!(motion[2], S_EQUILIBRIUM + 0.02 * 1e-4);
+        }
+    }
+}

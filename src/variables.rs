@@ -8,6 +8,7 @@
 //! Long because it is the table: some 60 rows with their descriptions and sources, kept in
 //! one file so that each fact is written once.
 
+use crate::model::quantity::Quantity;
 use serde::{Deserialize, Serialize};
 
 /// FMI causality of a variable.
@@ -119,6 +120,20 @@ pub struct Variable {
     pub description: &'static str,
     /// Where the start value comes from.
     pub source: &'static str,
+    /// What an output reads (`None` for parameters and inputs).
+    #[serde(skip)]
+    pub reading: Option<Reading>,
+}
+
+/// What an output row reads: the table is the one map from value references to the model's
+/// quantities.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reading {
+    /// A quantity of the model at the current time.
+    Now(Quantity),
+    /// A property of the last communication step (its Jacobian, mean or largest force), which
+    /// the FMI layer keeps.
+    LastStep,
 }
 
 /// Declares the parameters once: the [`Params`] struct, its defaults, get/set by value
@@ -171,6 +186,7 @@ macro_rules! parameters {
                 range: $range,
                 description: $desc,
                 source: $src,
+                reading: None,
             }, )*
         ];
     };
@@ -396,6 +412,7 @@ const fn input(
         range,
         description,
         source,
+        reading: None,
     }
 }
 
@@ -404,6 +421,7 @@ const fn output(
     vr: u32,
     unit: &'static str,
     display_unit: Option<&'static str>,
+    reading: Reading,
     description: &'static str,
 ) -> Variable {
     Variable {
@@ -418,6 +436,7 @@ const fn output(
         range: Range::Any,
         description,
         source: "",
+        reading: Some(reading),
     }
 }
 
@@ -450,49 +469,49 @@ pub const INPUTS: &[Variable] = &[
 
 /// The output rows of the variable table.
 pub const OUTPUTS: &[Variable] = &[
-    output("plunger.F", vr::PLUNGER_F, "N", None,
+    output("plunger.F", vr::PLUNGER_F, "N", None, Reading::Now(Quantity::Force),
         "Force of the tensioner on the guide along the plunger axis, outward positive: spring plus (P_c - P_a) pi r^2, Eq. (1)"),
-    output("chamber.p", vr::CHAMBER_P, "Pa", Some("MPa"),
+    output("chamber.p", vr::CHAMBER_P, "Pa", Some("MPa"), Reading::Now(Quantity::Pressure),
         "Absolute pressure in the high-pressure chamber, P_c of Eq. (20)"),
-    output("leakage.Q", vr::LEAKAGE_Q, "m3/s", Some("mm3/s"),
+    output("leakage.Q", vr::LEAKAGE_Q, "m3/s", Some("mm3/s"), Reading::Now(Quantity::LeakageFlow),
         "Leakage flow out of the chamber through the plunger clearance, Eq. (7)"),
-    output("checkValve.Q", vr::CHECK_VALVE_Q, "m3/s", Some("mm3/s"),
+    output("checkValve.Q", vr::CHECK_VALVE_Q, "m3/s", Some("mm3/s"), Reading::Now(Quantity::CheckValveFlow),
         "Flow through the check valve into the chamber (negative: reverse flow before the ball seats), Eq. (3)"),
-    output("checkValve.x", vr::CHECK_VALVE_X, "m", Some("mm"),
+    output("checkValve.x", vr::CHECK_VALVE_X, "m", Some("mm"), Reading::Now(Quantity::BallLift),
         "Check-ball lift off its seat, X_B of Eq. (2)"),
-    output("checkValve.v", vr::CHECK_VALVE_V, "m/s", None,
+    output("checkValve.v", vr::CHECK_VALVE_V, "m/s", None, Reading::Now(Quantity::BallVelocity),
         "Check-ball velocity (opening positive)"),
-    output("relief.Q", vr::RELIEF_Q, "m3/s", Some("mm3/s"),
+    output("relief.Q", vr::RELIEF_Q, "m3/s", Some("mm3/s"), Reading::Now(Quantity::ReliefFlow),
         "Flow through the relief valve (0 when relief.enabled is false)"),
-    output("chamber.V", vr::CHAMBER_V, "m3", Some("mm3"),
+    output("chamber.V", vr::CHAMBER_V, "m3", Some("mm3"), Reading::Now(Quantity::Volume),
         "Oil volume of the high-pressure chamber including the plunger bore's, V_c of Eq. (18)"),
-    output("oil.bulkModulus", vr::OIL_BULK_MODULUS, "Pa", Some("MPa"),
+    output("oil.bulkModulus", vr::OIL_BULK_MODULUS, "Pa", Some("MPa"), Reading::Now(Quantity::BulkModulus),
         "Effective bulk modulus of the oil-air mixture in the chamber, E_Res of Eq. (9)"),
-    output("oil.mu", vr::OIL_MU, "Pa.s", Some("mPa.s"),
+    output("oil.mu", vr::OIL_MU, "Pa.s", Some("mPa.s"), Reading::Now(Quantity::Viscosity),
         "Dynamic viscosity of the oil at oil.T (ASTM D341 Walther line)"),
-    output("oil.rho", vr::OIL_RHO, "kg/m3", None,
+    output("oil.rho", vr::OIL_RHO, "kg/m3", None, Reading::Now(Quantity::Density),
         "Oil density at oil.T"),
-    output("oil.freeAir", vr::OIL_FREE_AIR, "1", None,
+    output("oil.freeAir", vr::OIL_FREE_AIR, "1", None, Reading::Now(Quantity::FreeAir),
         "Free-air volume fraction of the chamber's oil at oil.airReferencePressure: oil.airContent plus released dissolved air"),
-    output("plunger.dF_ds", vr::PLUNGER_DF_DS, "N/m", Some("N/mm"),
+    output("plunger.dF_ds", vr::PLUNGER_DF_DS, "N/m", Some("N/mm"), Reading::LastStep,
         "Step Jacobian K = d plunger.F(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity's derivative if set; supply.p and oil.T held): spring.k plus the chamber pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false. Not FMI's instantaneous directional derivative, whose d plunger.F/d plunger.s is spring.k alone (the pressure is a state)"),
-    output("plunger.dF_dv", vr::PLUNGER_DF_DV, "N.s/m", Some("N.s/mm"),
+    output("plunger.dF_dv", vr::PLUNGER_DF_DV, "N.s/m", Some("N.s/mm"), Reading::LastStep,
         "Step Jacobian C = d plunger.F(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds: spring.k h plus the chamber pressure's response. Before the first step, and while stepJacobian.enabled is false, 0"),
-    output("chamber.dp_ds", vr::CHAMBER_DP_DS, "Pa/m", Some("MPa/mm"),
+    output("chamber.dp_ds", vr::CHAMBER_DP_DS, "Pa/m", Some("MPa/mm"), Reading::LastStep,
         "Step Jacobian d chamber.p(t+h) / d plunger.s(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0"),
-    output("chamber.dp_dv", vr::CHAMBER_DP_DV, "Pa.s/m", Some("MPa.s/mm"),
+    output("chamber.dp_dv", vr::CHAMBER_DP_DV, "Pa.s/m", Some("MPa.s/mm"), Reading::LastStep,
         "Step Jacobian d chamber.p(t+h) / d plunger.v(t) of the last communication step from t to t+h, the inputs held as for plunger.dF_ds. Before the first step, and while stepJacobian.enabled is false, 0"),
-    output("plunger.FMean", vr::PLUNGER_FMEAN, "N", None,
+    output("plunger.FMean", vr::PLUNGER_FMEAN, "N", None, Reading::LastStep,
         "Mean of plunger.F over the last communication step from t to t+h, (1/h) int F dt, the inputs held as the FMU holds them (stroke plunger.s + plunger.v tau, with the velocity's derivative if set): h plunger.FMean is the impulse the tensioner gave the guide over the step, and with the stroke on that path the work it took is h plunger.FMean plunger.v. Always computed. Before the first step plunger.F at the current time (a step of zero length)"),
-    output("plunger.dFMean_ds", vr::PLUNGER_DFMEAN_DS, "N/m", Some("N/mm"),
+    output("plunger.dFMean_ds", vr::PLUNGER_DFMEAN_DS, "N/m", Some("N/mm"), Reading::LastStep,
         "d plunger.FMean / d plunger.s(t) of the last communication step, the inputs held as for plunger.FMean: spring.k plus the mean pressure's response, from the integrator's sensitivities. Before the first step spring.k (a step of zero length); 0 while stepJacobian.enabled is false"),
-    output("plunger.dFMean_dv", vr::PLUNGER_DFMEAN_DV, "N.s/m", Some("N.s/mm"),
+    output("plunger.dFMean_dv", vr::PLUNGER_DFMEAN_DV, "N.s/m", Some("N.s/mm"), Reading::LastStep,
         "d plunger.FMean / d plunger.v(t) of the last communication step, the inputs held as for plunger.FMean: spring.k h/2 plus the mean pressure's response. Before the first step, and while stepJacobian.enabled is false, 0"),
-    output("plunger.stroke", vr::PLUNGER_STROKE, "m", Some("mm"),
+    output("plunger.stroke", vr::PLUNGER_STROKE, "m", Some("mm"), Reading::Now(Quantity::Stroke),
         "Plunger stroke the FMU computes with (compression positive): with plunger.forceDriven its own state, integrated from Eq. (1); otherwise plunger.s (at a step's end the held motion's end)"),
-    output("plunger.velocity", vr::PLUNGER_VELOCITY, "m/s", None,
+    output("plunger.velocity", vr::PLUNGER_VELOCITY, "m/s", None, Reading::Now(Quantity::Velocity),
         "Plunger velocity the FMU computes with: with plunger.forceDriven its own state; otherwise plunger.v"),
-    output("plunger.FMax", vr::PLUNGER_FMAX, "N", None,
+    output("plunger.FMax", vr::PLUNGER_FMAX, "N", None, Reading::LastStep,
         "Largest plunger.F over the last communication step, at the integrator's own steps (which resolve the impacts of the plunger on its oil column a host's step may fall between). Before the first step plunger.F"),
 ];
 
@@ -527,6 +546,11 @@ pub fn all() -> impl Iterator<Item = &'static Variable> {
 /// The variable with value reference `vr`.
 pub fn by_vr(vr: u32) -> Option<&'static Variable> {
     all().find(|v| v.vr == vr)
+}
+
+/// The output row with value reference `vr`.
+pub fn output_by_vr(vr: u32) -> Option<&'static Variable> {
+    OUTPUTS.iter().find(|v| v.vr == vr)
 }
 
 /// The variable called `name`.

@@ -1,5 +1,6 @@
-//! The inputs of an FMU instance and the map from value references to the model's outputs:
-//! the variable table's rows in their order, so no value reference is mapped twice.
+//! The inputs of an FMU instance: one value per row of the variable table's inputs, in their
+//! order, so no value reference is mapped twice (the outputs are read through the rows'
+//! [`crate::variables::Reading`]).
 //!
 //! Inputs over a communication step: displacement-driven (`plunger.forceDriven` false),
 //! `plunger.s = s0 + v0 tau (+ a0 tau^2 / 2)` with `s0`, `v0` the values of `plunger.s`,
@@ -9,7 +10,7 @@
 //! ([`HostForce`]). `supply.p` and `oil.T` are held.
 
 use crate::model::plunger_motion::HostForce;
-use crate::model::{Operating, Outputs};
+use crate::model::Operating;
 use crate::variables::{self, vr};
 use serde::{Deserialize, Serialize};
 
@@ -104,26 +105,4 @@ impl Inputs {
             df_dv: self.values[DFEXT_DV],
         }
     }
-}
-
-/// The output `r` of `o`, if it is one of the outputs at a time (the map from value
-/// references to the model's outputs; the model knows no value references).
-pub(super) fn output_of(o: &Outputs, r: u32) -> Option<f64> {
-    Some(match r {
-        vr::PLUNGER_F => o.force,
-        vr::CHAMBER_P => o.pressure,
-        vr::LEAKAGE_Q => o.leakage_flow,
-        vr::CHECK_VALVE_Q => o.check_valve_flow,
-        vr::CHECK_VALVE_X => o.ball_lift,
-        vr::CHECK_VALVE_V => o.ball_velocity,
-        vr::RELIEF_Q => o.relief_flow,
-        vr::CHAMBER_V => o.volume,
-        vr::OIL_BULK_MODULUS => o.bulk_modulus,
-        vr::OIL_MU => o.mu,
-        vr::OIL_RHO => o.rho,
-        vr::OIL_FREE_AIR => o.free_air,
-        vr::PLUNGER_STROKE => o.stroke,
-        vr::PLUNGER_VELOCITY => o.velocity,
-        _ => return None,
-    })
 }

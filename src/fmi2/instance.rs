@@ -28,7 +28,7 @@
 //! About 700 lines: one method per FMI call that reaches the instance, with its checks; the
 //! step's physics, the inputs and the outputs map live in the two sibling modules.
 
-use super::inputs::{output_of, Inputs};
+use super::inputs::Inputs;
 use super::logging::Logger;
 use super::state::{self, State};
 use super::step::{
@@ -42,7 +42,7 @@ use crate::model::{chamber, BallMode, Outputs};
 use crate::model_description::DEFAULT_TOLERANCE;
 use crate::plant::Plant;
 use crate::solver::Sensitivity;
-use crate::variables::{self, vr, Causality, Params, VarType, Variable};
+use crate::variables::{self, vr, Causality, Params, Reading, VarType, Variable};
 use serde::{Deserialize, Serialize};
 
 /// Relative tolerance of the match between `currentCommunicationPoint` and the instance time
@@ -310,34 +310,42 @@ impl Instance {
             } else if let Some(x) = self.core.params.get(r) {
                 variable_of_type(r, VarType::Real)?;
                 x
-            } else if variables::STEP_JACOBIAN.contains(&r) {
-                let params = &self.core.params;
-                let j = match self.core.jacobian {
-                    _ if !Params::flag(params.step_jacobian_enabled) => StepJacobian::OFF,
-                    Some(j) => j,
-                    None => StepJacobian::before_first_step(params),
-                };
-                j.by_vr(r)
-                    .ok_or_else(|| format!("output {} has no value", r))?
-            } else if r == vr::PLUNGER_FMEAN || r == vr::PLUNGER_FMAX {
-                let last_step = if r == vr::PLUNGER_FMEAN {
-                    self.core.f_mean
-                } else {
-                    self.core.f_max
-                };
-                match last_step {
-                    Some(f) => f,
-                    // Before the first step: a step of zero length.
-                    None => self.outputs()?.force,
+            } else if let Some(reading) = variables::output_by_vr(r).and_then(|v| v.reading) {
+                match reading {
+                    Reading::Now(q) => self.outputs()?.get(q),
+                    Reading::LastStep => self.last_step_output(r)?,
                 }
-            } else if variables::OUTPUTS.iter().any(|v| v.vr == r) {
-                output_of(&self.outputs()?, r)
-                    .ok_or_else(|| format!("output {} has no value", r))?
             } else {
                 return Err(unknown(r));
             };
         }
         Ok(())
+    }
+
+    /// An output that describes the last communication step ([`Reading::LastStep`]): the step
+    /// Jacobian (0 while `stepJacobian.enabled` is false), `plunger.FMean`, `plunger.FMax`.
+    /// Before the first step, those of a step of zero length.
+    fn last_step_output(&mut self, r: u32) -> Result<f64, String> {
+        if variables::STEP_JACOBIAN.contains(&r) {
+            let params = &self.core.params;
+            let j = match self.core.jacobian {
+                _ if !Params::flag(params.step_jacobian_enabled) => StepJacobian::OFF,
+                Some(j) => j,
+                None => StepJacobian::before_first_step(params),
+            };
+            return j
+                .by_vr(r)
+                .ok_or_else(|| format!("output {} has no value", r));
+        }
+        let last_step = match r {
+            vr::PLUNGER_FMEAN => self.core.f_mean,
+            vr::PLUNGER_FMAX => self.core.f_max,
+            _ => return Err(format!("output {} is not kept by the last step", r)),
+        };
+        match last_step {
+            Some(f) => Ok(f),
+            None => Ok(self.outputs()?.force),
+        }
     }
 
     /// `fmi2GetBoolean`: the Boolean parameters.

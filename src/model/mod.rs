@@ -12,6 +12,7 @@ pub mod leakage;
 pub mod oil;
 pub mod plunger;
 pub mod plunger_motion;
+pub mod quantity;
 pub mod relief;
 pub mod tensioner;
 pub mod validity;

@@ -23,6 +23,7 @@ pub mod plant;
 pub mod rig;
 pub mod simulation;
 pub mod solver;
+pub mod stroke_record;
 pub mod variables;
 
 pub use simulation::Simulation;

@@ -15,6 +15,7 @@ use crate::solver::Rodas5Tableau;
 /// steps more accurately (docs/solver.md, "RODAS5 for the rig").
 type RigSimulation = Simulation<Rodas5Tableau>;
 use crate::solver::{SolverError, Stats};
+use crate::stroke_record::StrokeRecord;
 use crate::variables::{ParamError, Params};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -226,11 +227,12 @@ impl CycleMetrics {
     }
 }
 
-/// Result of one experiment.
+/// Result of one experiment, `S` its settings: [`RigSettings`] for the sine ([`RigResult`]),
+/// [`RecordSettings`] for a stroke record ([`RecordResult`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RigResult {
+pub struct CycleResult<S> {
     /// The settings used.
-    pub settings: RigSettings,
+    pub settings: S,
     /// The operating point used.
     pub operating: Operating,
     /// Cycles run.
@@ -248,6 +250,69 @@ pub struct RigResult {
     /// Where the periodic cycle leaves the model's range of validity
     /// ([`crate::model::validity`]); empty when it stays inside.
     pub warnings: Vec<String>,
+}
+
+/// Result of one sinusoidal experiment.
+pub type RigResult = CycleResult<RigSettings>;
+
+/// Result of one run of a stroke record.
+pub type RecordResult = CycleResult<RecordSettings>;
+
+/// How often a stroke record is played.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Repeat {
+    /// This many times (1: once), the last reported.
+    Times(usize),
+    /// Until the cycle repeats, as the sine does ([`RecordSettings::min_cycles`] to
+    /// [`RecordSettings::max_cycles`]).
+    UntilPeriodic,
+}
+
+/// One run of a stroke record ([`run_record`]): the numerical settings of [`RigSettings`]
+/// without the sine, and how often the record is played.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RecordSettings {
+    /// How often the record is played.
+    pub repeat: Repeat,
+    /// Loop samples per repetition.
+    pub samples_per_cycle: usize,
+    /// With [`Repeat::UntilPeriodic`]: repetitions run before periodicity is tested.
+    pub min_cycles: usize,
+    /// With [`Repeat::UntilPeriodic`]: give up on periodicity after this many.
+    pub max_cycles: usize,
+    /// Largest relative change between repetitions that counts as periodic.
+    pub periodic_tolerance: f64,
+    /// Relative tolerance of the integrator.
+    pub solver_tolerance: f64,
+    /// Integrator steps per repetition at least (limits the step size).
+    pub min_steps_per_cycle: f64,
+    /// Integrator steps the whole run may take.
+    pub max_steps: u64,
+}
+
+impl RecordSettings {
+    /// The sine's numerical settings for a record played `repeat` times, `samples_per_cycle`
+    /// loop samples per repetition.
+    pub fn from_rig(s: &RigSettings, repeat: Repeat, samples_per_cycle: usize) -> Self {
+        RecordSettings {
+            repeat,
+            samples_per_cycle,
+            min_cycles: s.min_cycles,
+            max_cycles: s.max_cycles,
+            periodic_tolerance: s.periodic_tolerance,
+            solver_tolerance: s.solver_tolerance,
+            min_steps_per_cycle: s.min_steps_per_cycle,
+            max_steps: s.max_steps,
+        }
+    }
+
+    /// The first and the last repetition that may end the run.
+    fn cycle_bounds(&self) -> (usize, usize) {
+        match self.repeat {
+            Repeat::Times(n) => (n, n),
+            Repeat::UntilPeriodic => (self.min_cycles, self.max_cycles),
+        }
+    }
 }
 
 /// Checks rig settings without running them ([`run`] does the same first), so that a caller
@@ -315,35 +380,193 @@ pub fn run_observed(
     // The stroke reaches +amplitude: the chamber must be left at the deepest point.
     crate::model::chamber::check_stroke(params, settings.amplitude)
         .map_err(|e| RigError::Setting(format!("amplitude {} m: {}", settings.amplitude, e)))?;
-    let omega = 2.0 * PI * settings.frequency;
-    let period = 1.0 / settings.frequency;
     let excitation = Excitation::Sine {
         amplitude: settings.amplitude,
-        omega,
+        omega: 2.0 * PI * settings.frequency,
     };
+    let cycles = Cycles {
+        period: 1.0 / settings.frequency,
+        samples: settings.samples_per_cycle,
+        min_cycles: settings.min_cycles,
+        max_cycles: settings.max_cycles,
+        periodic_tolerance: settings.periodic_tolerance,
+        solver_tolerance: settings.solver_tolerance,
+        min_steps_per_cycle: settings.min_steps_per_cycle,
+        max_steps: settings.max_steps,
+    };
+    run_cycles(
+        params,
+        operating,
+        &cycles,
+        &Drive::Sine(excitation),
+        observe,
+    )
+    .map(|r| r.with_settings(*settings))
+}
+
+/// Checks the settings of a record run without running it ([`run_record`] does the same).
+pub fn check_record_settings(s: &RecordSettings) -> Result<(), RigError> {
+    match s.repeat {
+        Repeat::Times(0) => {
+            return Err(RigError::Setting(
+                "repeat = 0 is not admissible: the record must be played at least once".into(),
+            ))
+        }
+        Repeat::Times(_) => {}
+        Repeat::UntilPeriodic => {
+            // The sine's checks of the cycle counts.
+            check_settings(&RigSettings {
+                min_cycles: s.min_cycles,
+                max_cycles: s.max_cycles,
+                ..RigSettings::default()
+            })?;
+        }
+    }
+    check_settings(&RigSettings {
+        samples_per_cycle: s.samples_per_cycle,
+        periodic_tolerance: s.periodic_tolerance,
+        solver_tolerance: s.solver_tolerance,
+        min_steps_per_cycle: s.min_steps_per_cycle,
+        max_steps: s.max_steps,
+        ..RigSettings::default()
+    })
+}
+
+/// Plays the stroke record `record` from rest ([`RecordSettings::repeat`] times, or until it
+/// repeats): the motion's pieces drive the simulation one by one as
+/// [`Excitation::Polynomial`], the record's length is the cycle. The metrics and the loop are
+/// those of the last repetition; a record played once reports itself as not periodic.
+pub fn run_record(
+    params: &Params,
+    operating: Operating,
+    record: &StrokeRecord,
+    settings: &RecordSettings,
+    observe: &mut dyn FnMut(usize, &CycleMetrics),
+) -> Result<RecordResult, RigError> {
+    check_record_settings(settings)?;
+    let (lo, hi) = record.stroke_range();
+    crate::model::chamber::check_stroke(params, hi)
+        .map_err(|e| RigError::Setting(format!("the record's deepest stroke {} m: {}", hi, e)))?;
+    if !(lo.is_finite() && record.duration > 0.0) {
+        return Err(RigError::Setting("the record has no extent".into()));
+    }
+    let (min_cycles, max_cycles) = settings.cycle_bounds();
+    let cycles = Cycles {
+        period: record.duration,
+        samples: settings.samples_per_cycle,
+        min_cycles,
+        max_cycles,
+        periodic_tolerance: settings.periodic_tolerance,
+        solver_tolerance: settings.solver_tolerance,
+        min_steps_per_cycle: settings.min_steps_per_cycle,
+        max_steps: settings.max_steps,
+    };
+    run_cycles(params, operating, &cycles, &Drive::Record(record), observe)
+        .map(|r| r.with_settings(*settings))
+}
+
+/// What drives the plunger over one cycle.
+enum Drive<'a> {
+    /// One excitation for every cycle, periodic in the cycle (the sine).
+    Sine(Excitation),
+    /// A record's pieces, one after the other.
+    Record(&'a StrokeRecord),
+}
+
+impl Drive<'_> {
+    /// Pieces per cycle.
+    fn pieces(&self) -> usize {
+        match self {
+            Drive::Sine(_) => 1,
+            Drive::Record(r) => r.pieces.len(),
+        }
+    }
+
+    /// Piece `k` of the cycle that starts at `t_start`.
+    fn excitation(&self, k: usize, t_start: f64) -> Excitation {
+        match self {
+            Drive::Sine(e) => *e,
+            Drive::Record(r) => r.excitation(k, t_start),
+        }
+    }
+
+    /// Where piece `k` ends in the cycle (s from its start); `None` for the last.
+    fn piece_end(&self, k: usize) -> Option<f64> {
+        match self {
+            Drive::Record(r) if k + 1 < r.pieces.len() => Some(r.piece_end(k)),
+            _ => None,
+        }
+    }
+
+    /// The motion at `phase` (s from a cycle's start).
+    fn at(&self, phase: f64) -> Kinematics {
+        match self {
+            Drive::Sine(e) => e.at(phase),
+            Drive::Record(r) => r.at(phase),
+        }
+    }
+}
+
+/// The cycle and the numerical settings of a run.
+struct Cycles {
+    period: f64,
+    samples: usize,
+    min_cycles: usize,
+    max_cycles: usize,
+    periodic_tolerance: f64,
+    solver_tolerance: f64,
+    min_steps_per_cycle: f64,
+    max_steps: u64,
+}
+
+impl CycleResult<()> {
+    fn with_settings<S>(self, settings: S) -> CycleResult<S> {
+        CycleResult {
+            settings,
+            operating: self.operating,
+            cycles: self.cycles,
+            periodic: self.periodic,
+            metrics: self.metrics,
+            history: self.history,
+            loop_samples: self.loop_samples,
+            stats: self.stats,
+            warnings: self.warnings,
+        }
+    }
+}
+
+/// Runs cycles of `drive` from rest until the cycle repeats (or `max_cycles`).
+fn run_cycles(
+    params: &Params,
+    operating: Operating,
+    c: &Cycles,
+    drive: &Drive<'_>,
+    observe: &mut dyn FnMut(usize, &CycleMetrics),
+) -> Result<CycleResult<()>, RigError> {
+    let period = c.period;
     let mut sim = RigSimulation::with_method(
         params,
         operating,
-        excitation,
+        drive.excitation(0, 0.0),
         0.0,
-        settings.solver_tolerance,
+        c.solver_tolerance,
     )?;
-    sim.set_max_step(period / settings.min_steps_per_cycle);
+    sim.set_max_step(period / c.min_steps_per_cycle);
 
-    let n = settings.samples_per_cycle;
+    let n = c.samples;
     // The grid's phases are the same every cycle: the motion there is evaluated once, at the
     // first cycle's times (which also keeps the sine's argument small).
     let grid: Vec<(f64, Kinematics)> = (0..=n)
         .map(|k| {
             let t = period * k as f64 / n as f64;
-            (t, excitation.at(t))
+            (t, drive.at(t))
         })
         .collect();
     let mut history = Vec::new();
     let mut samples = Vec::with_capacity(n + 1);
     let mut periodic = false;
     let mut air = SlowAir::new(params.oil_air_solubility > 0.0, sim.free_air());
-    for cycle in 0..settings.max_cycles {
+    for cycle in 0..c.max_cycles {
         let t_start = cycle as f64 * period;
         let t_end = (cycle + 1) as f64 * period;
         samples.clear();
@@ -352,36 +575,40 @@ pub fn run_observed(
         metrics.include(&first);
         samples.push(LoopSample::from((0.0, &first)));
         let mut k = 1;
-        while sim.time() < t_end {
-            sim.step(t_end)?;
-            let steps = sim.stats().steps;
-            if steps >= settings.max_steps {
-                return Err(RigError::Budget(format!(
-                    "stopped after {} integrator steps (the budget, --max-steps) in cycle {} \
-                     of {} at t = {:.6} s, not yet periodic; raise the budget, or lower \
-                     --min-steps-per-cycle or the tolerance",
-                    steps,
-                    cycle + 1,
-                    settings.max_cycles,
-                    sim.time()
-                )));
-            }
-            let now = sim.time();
-            // Loop samples inside the step just taken, from the continuous extension.
-            while k <= n {
-                let (phase, motion) = &grid[k];
-                let ts = if k == n { t_end } else { t_start + phase };
-                if ts > now {
-                    break;
+        for piece in 0..drive.pieces() {
+            sim.set_excitation(drive.excitation(piece, t_start));
+            let t_piece = drive.piece_end(piece).map_or(t_end, |end| t_start + end);
+            while sim.time() < t_piece {
+                sim.step(t_piece)?;
+                let steps = sim.stats().steps;
+                if steps >= c.max_steps {
+                    return Err(RigError::Budget(format!(
+                        "stopped after {} integrator steps (the budget, --max-steps) in cycle {} \
+                         of {} at t = {:.6} s, not yet periodic; raise the budget, or lower \
+                         --min-steps-per-cycle or the tolerance",
+                        steps,
+                        cycle + 1,
+                        c.max_cycles,
+                        sim.time()
+                    )));
                 }
-                let o = sim
-                    .sample_at_in_motion(ts, motion)
-                    .unwrap_or_else(|| sim.sample());
-                metrics.include(&o);
-                samples.push(LoopSample::from((*phase, &o)));
-                k += 1;
+                let now = sim.time();
+                // Loop samples inside the step just taken, from the continuous extension.
+                while k <= n {
+                    let (phase, motion) = &grid[k];
+                    let ts = if k == n { t_end } else { t_start + phase };
+                    if ts > now {
+                        break;
+                    }
+                    let o = sim
+                        .sample_at_in_motion(ts, motion)
+                        .unwrap_or_else(|| sim.sample());
+                    metrics.include(&o);
+                    samples.push(LoopSample::from((*phase, &o)));
+                    k += 1;
+                }
+                metrics.include(&sim.sample());
             }
-            metrics.include(&sim.sample());
         }
         metrics.energy = loop_energy(&samples);
         let change = history
@@ -389,16 +616,16 @@ pub fn run_observed(
             .map(|prev: &CycleMetrics| metrics.change_from(prev));
         history.push(metrics);
         observe(history.len(), &metrics);
-        let air_settled = air.end_of_cycle(&mut sim, settings.periodic_tolerance);
-        if cycle + 1 >= settings.min_cycles
+        let air_settled = air.end_of_cycle(&mut sim, c.periodic_tolerance);
+        if cycle + 1 >= c.min_cycles
             && air_settled
-            && change.map_or(false, |c| c < settings.periodic_tolerance)
+            && change.map_or(false, |ch| ch < c.periodic_tolerance)
         {
             periodic = true;
             break;
         }
     }
-    let last = *history.last().expect("at least min_cycles cycles run");
+    let last = *history.last().expect("at least one cycle runs");
     let coef = crate::model::Coefficients::new(params, operating.temperature);
     let warnings = crate::model::validity::Validity::default().check_extremes(
         params,
@@ -411,13 +638,13 @@ pub fn run_observed(
             rho: coef.rho,
         },
     );
-    Ok(RigResult {
+    Ok(CycleResult {
         warnings,
-        settings: *settings,
+        settings: (),
         operating,
         cycles: history.len(),
         periodic,
-        metrics: *history.last().expect("at least min_cycles cycles run"),
+        metrics: last,
         history,
         loop_samples: samples,
         stats: sim.stats(),

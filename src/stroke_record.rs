@@ -33,11 +33,12 @@ pub enum Smoothing {
 }
 
 impl Smoothing {
-    /// The default for samples `dt` apart: a cutoff at 1/20 of the sampling rate (500 Hz for a
-    /// 10 kHz record), which keeps 99.8 % of a 100 Hz component's amplitude (docs/cli.md
-    /// argues the choice).
+    /// The default for samples `dt` apart: a cutoff at 1/10 of the sampling rate (1 kHz for a
+    /// 10 kHz record). It keeps more than 99 % of the amplitude below `fs / 32` (300 Hz) and
+    /// cuts white stroke noise `sigma` to about `0.15 sigma fs` of velocity noise, 12 times
+    /// less than the interpolating spline (docs/cli.md argues the choice).
     pub fn default_for(dt: f64) -> Self {
-        Smoothing::Cutoff(0.05 / dt)
+        Smoothing::Cutoff(0.1 / dt)
     }
 }
 

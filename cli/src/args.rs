@@ -108,6 +108,8 @@ pub struct RigArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub experiment: ExperimentArgs,
+    #[command(flatten)]
+    pub stroke: StrokeArgs,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -120,6 +122,34 @@ pub struct RigArgs {
     /// Plot chamber pressure and flows vs time over the cycle (Figs. 13-14); .svg or .png.
     #[arg(long, value_name = "FILE")]
     pub plot_time: Option<PathBuf>,
+}
+
+/// A recorded stroke instead of the sine (`tensioner rig --stroke FILE`).
+#[derive(Debug, Args)]
+pub struct StrokeArgs {
+    /// Drive the plunger by a recorded stroke instead of the sine: CSV or whitespace-separated,
+    /// a header `time`, `stroke` (into the housing, compression positive), optionally
+    /// `velocity`, units in brackets (`time[ms],stroke[mm]`) or by --time-unit and friends;
+    /// names without a unit are SI.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["amplitude", "amplitude_mm", "frequency"])]
+    pub stroke: Option<PathBuf>,
+    /// Play the record N times (its length the period; the last reported), or `periodic`:
+    /// until the cycle repeats, as the sine. Default: once.
+    #[arg(long, value_name = "N|periodic", requires = "stroke")]
+    pub repeat: Option<String>,
+    /// Time unit of a header without one: s, ms, us.
+    #[arg(long, value_name = "UNIT", requires = "stroke")]
+    pub time_unit: Option<String>,
+    /// Stroke unit of a header without one: m, mm, um.
+    #[arg(long, value_name = "UNIT", requires = "stroke")]
+    pub stroke_unit: Option<String>,
+    /// Velocity unit of a header without one: m/s, mm/s, um/s.
+    #[arg(long, value_name = "UNIT", requires = "stroke")]
+    pub velocity_unit: Option<String>,
+    /// Cutoff (Hz) of the smoothing spline that gives the velocity (its response is 1/2
+    /// there), or `none` for the interpolating spline. Default: 1/20 of the sampling rate.
+    #[arg(long, value_name = "HZ|none", requires = "stroke")]
+    pub smoothing_hz: Option<String>,
 }
 
 /// Arguments of `tensioner sweep`.

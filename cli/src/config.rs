@@ -6,19 +6,21 @@
 
 use crate::args::{
     Command, ExperimentArgs, GapArgs, ModelArgs, NumericsArgs, PaperArgs, ParamsArgs, RigArgs,
-    SweepArgs,
+    StrokeArgs, SweepArgs,
 };
 use crate::gap::{self, Allowance};
 use crate::paper::{self as paper_cmd};
 use crate::plot::{self, Format};
+use crate::stroke::{self, RecordFile, UnitFlags};
 use crate::sweep::{self, Point, Target};
 use anyhow::{anyhow, bail, Context, Result};
 use hydraulic_tensioner::model::oil::CELSIUS;
 use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::paper::{self, PaperCase};
 use hydraulic_tensioner::param_file::{start_operating, ParamSet};
-use hydraulic_tensioner::rig::{self, RigSettings};
+use hydraulic_tensioner::rig::{self, RecordSettings, Repeat, RigSettings};
 use hydraulic_tensioner::simulation::check_operating;
+use hydraulic_tensioner::stroke_record::{self, Smoothing, StrokeRecord};
 use hydraulic_tensioner::Params;
 use std::path::{Path, PathBuf};
 
@@ -87,6 +89,8 @@ pub struct RigConfig {
     pub plot: Option<PlotFile>,
     /// Pressure and flows over the cycle.
     pub plot_time: Option<PlotFile>,
+    /// The stroke record that drives the plunger instead of the sine (`--stroke`).
+    pub record: Option<Box<RecordConfig>>,
 }
 
 impl RigConfig {
@@ -94,16 +98,113 @@ impl RigConfig {
     pub fn new(a: RigArgs) -> Result<Self> {
         let model = model(&a.model)?;
         let settings = settings(&a.experiment)?;
+        let record = record_config(&a.stroke, &a.experiment, &settings, &model.set.params)?;
         check_destinations(&given(&[&a.csv, &a.plot, &a.plot_time]))?;
         Ok(RigConfig {
             model,
             settings,
+            record,
             json: a.json,
             csv: a.csv,
             plot: plot_file(a.plot)?,
             plot_time: plot_file(a.plot_time)?,
         })
     }
+}
+
+/// A stroke record, read and checked, and how it is played.
+#[derive(Debug)]
+pub struct RecordConfig {
+    /// The file.
+    pub path: PathBuf,
+    /// Its samples in SI, with their lines.
+    pub file: RecordFile,
+    /// The motion through them.
+    pub record: StrokeRecord,
+    /// How often it is played, and the numerical settings.
+    pub settings: RecordSettings,
+    /// With a repeat: where the record's end does not meet its start.
+    pub closure: Option<String>,
+}
+
+/// The stroke record of `--stroke`, if given, with the rig's numerical settings `rig`.
+fn record_config(
+    a: &StrokeArgs,
+    e: &ExperimentArgs,
+    rig: &RigSettings,
+    params: &Params,
+) -> Result<Option<Box<RecordConfig>>> {
+    let path = match &a.stroke {
+        Some(p) => p.clone(),
+        None => return Ok(None),
+    };
+    let repeat = match a.repeat.as_deref().map(str::trim) {
+        None => Repeat::Times(1),
+        Some("periodic") => Repeat::UntilPeriodic,
+        Some(n) => match n.parse::<usize>() {
+            Ok(n) if n >= 1 => Repeat::Times(n),
+            _ => bail!(
+                "--repeat {}: give the number of times to play the record (at least 1) or `periodic`",
+                n
+            ),
+        },
+    };
+    if repeat != Repeat::UntilPeriodic && (e.min_cycles.is_some() || e.max_cycles.is_some()) {
+        bail!("--min-cycles and --max-cycles apply to a record only with --repeat periodic");
+    }
+    let label = path.display().to_string();
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let flags = UnitFlags {
+        time: a.time_unit.clone(),
+        stroke: a.stroke_unit.clone(),
+        velocity: a.velocity_unit.clone(),
+    };
+    let file = stroke::parse(&text, &label, &flags)?;
+    stroke::check_chamber(&file, params, &label)?;
+    let smoothing = match (a.smoothing_hz.as_deref().map(str::trim), &file.velocity) {
+        (Some(_), Some(_)) => bail!(
+            "--smoothing-hz: {} has a velocity column, which is used as given",
+            label
+        ),
+        (None, _) => Smoothing::default_for(stroke_record::median_step(&file.time)),
+        (Some("none"), None) => Smoothing::None,
+        (Some(x), None) => match x.parse::<f64>() {
+            Ok(fc) if fc.is_finite() && fc > 0.0 => Smoothing::Cutoff(fc),
+            _ => bail!(
+                "--smoothing-hz {}: give a positive frequency in Hz or `none`",
+                x
+            ),
+        },
+    };
+    let periodic = repeat != Repeat::Times(1);
+    let record = StrokeRecord::new(
+        &file.time,
+        &file.stroke,
+        file.velocity.as_deref(),
+        smoothing,
+        periodic,
+    )
+    .map_err(|err| anyhow!("{}, line {}: {}", label, file.lines[err.index], err.message))?;
+    let samples = e.samples_per_cycle.unwrap_or_else(|| {
+        RigSettings::default()
+            .samples_per_cycle
+            .max(file.time.len() - 1)
+    });
+    let settings = RecordSettings::from_rig(rig, repeat, samples);
+    rig::check_record_settings(&settings).map_err(|err| anyhow!("rig settings: {}", err))?;
+    let closure = if periodic {
+        stroke::closure_mismatch(&file, &record.velocity)
+    } else {
+        None
+    };
+    Ok(Some(Box::new(RecordConfig {
+        path,
+        file,
+        record,
+        settings,
+        closure,
+    })))
 }
 
 /// `tensioner sweep`, checked: every point it will run.

@@ -4,7 +4,7 @@
 use hydraulic_tensioner::model::oil::CELSIUS;
 use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::model_description;
-use hydraulic_tensioner::rig::{LoopSample, RigResult, RigSettings};
+use hydraulic_tensioner::rig::{CycleResult, LoopSample, RigSettings};
 use hydraulic_tensioner::solver::Stats;
 use hydraulic_tensioner::variables::{VarType, PARAMETERS};
 use hydraulic_tensioner::Params;
@@ -229,8 +229,8 @@ pub struct MetricsJson {
     pub stats: Stats,
 }
 
-impl From<&RigResult> for MetricsJson {
-    fn from(r: &RigResult) -> Self {
+impl<S> From<&CycleResult<S>> for MetricsJson {
+    fn from(r: &CycleResult<S>) -> Self {
         let m = &r.metrics;
         MetricsJson {
             peak_force: m.peak_force,
@@ -329,7 +329,7 @@ pub fn describe_operating(op: &Operating, ambient_p: f64) -> String {
 }
 
 /// "steps 1234, rejected 5, ...".
-pub fn describe_stats(r: &RigResult) -> String {
+pub fn describe_stats<S>(r: &CycleResult<S>) -> String {
     let s = &r.stats;
     format!(
         "{} steps ({} rejected), {} rhs, {} Jacobians, {} events",

@@ -16,6 +16,7 @@ mod paper;
 mod params;
 mod progress;
 mod rig;
+mod stroke;
 mod sweep;
 
 use clap::Parser;

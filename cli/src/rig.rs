@@ -1,50 +1,92 @@
 //! `tensioner rig`: one sinusoidal experiment, its metrics as a table or JSON, the periodic
 //! cycle as CSV and plots.
 
-use crate::config::{Model, RigConfig};
+use crate::config::{Model, RecordConfig, RigConfig};
 use crate::format::{self, sig, Align, MetricsJson, OperatingJson, Pairs, ParamsJson, Table};
 use crate::output::Output;
 use crate::plot::{self, Figure, Legend, Mark, Panel, Series};
 use crate::progress;
+use crate::stroke::Units;
 use anyhow::{anyhow, Result};
-use hydraulic_tensioner::rig::{self, LoopSample, RigResult, RigSettings};
+use hydraulic_tensioner::rig::{self, CycleResult, LoopSample, Repeat, RigSettings};
+use hydraulic_tensioner::stroke_record::{self, Smoothing};
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
-/// One finished experiment with where its inputs came from.
-pub struct RigRun {
+/// One finished experiment with where its inputs came from; `S` its settings
+/// ([`RigSettings`] for the sine, [`rig::RecordSettings`] for a stroke record).
+pub struct RigRun<S = RigSettings> {
     pub model: Model,
-    pub result: RigResult,
+    pub result: CycleResult<S>,
     pub elapsed: Duration,
+    /// One line saying what drove the plunger.
+    pub excitation: String,
+    /// The stroke record, when one drove it.
+    pub record: Option<RecordJson>,
 }
 
 /// Runs `tensioner rig` up to its rendered output.
 pub fn run(c: RigConfig) -> Result<Output> {
-    let settings = c.settings;
     let start = Instant::now();
     let bar = progress::cycles(c.json);
+    let max_cycles = match &c.record {
+        Some(r) => match r.settings.repeat {
+            Repeat::Times(n) => n,
+            Repeat::UntilPeriodic => r.settings.max_cycles,
+        },
+        None => c.settings.max_cycles,
+    };
     let mut show = |cycles: usize, m: &rig::CycleMetrics| {
         if start.elapsed() > Duration::from_secs(1) {
             bar.set_message(format!(
                 "cycle {} of at most {}, peak force {:.1} N",
-                cycles, settings.max_cycles, m.peak_force
+                cycles, max_cycles, m.peak_force
             ));
             bar.tick();
         }
     };
-    let result = rig::run_observed(&c.model.set.params, c.model.operating, &settings, &mut show)
-        .map_err(|e| anyhow!("rig: {}", e));
-    bar.finish_and_clear();
-    let result = result?;
-    let run = RigRun {
-        model: c.model,
-        result,
-        elapsed: start.elapsed(),
+    let (params, operating) = (&c.model.set.params, c.model.operating);
+    let out = match &c.record {
+        None => {
+            let result = rig::run_observed(params, operating, &c.settings, &mut show)
+                .map_err(|e| anyhow!("rig: {}", e));
+            bar.finish_and_clear();
+            let result = result?;
+            let run = RigRun {
+                excitation: format::describe_excitation(&result.settings),
+                model: c.model.clone(),
+                result,
+                elapsed: start.elapsed(),
+                record: None,
+            };
+            render(&c, &run)?
+        }
+        Some(r) => {
+            let result = rig::run_record(params, operating, &r.record, &r.settings, &mut show)
+                .map_err(|e| anyhow!("rig --stroke {}: {}", r.path.display(), e));
+            bar.finish_and_clear();
+            let mut result = result?;
+            result.warnings.extend(r.closure.iter().cloned());
+            let record = RecordJson::new(r);
+            let run = RigRun {
+                excitation: record.describe(),
+                model: c.model.clone(),
+                result,
+                elapsed: start.elapsed(),
+                record: Some(record),
+            };
+            render(&c, &run)?
+        }
     };
+    Ok(out)
+}
+
+/// The outputs `c` asks for of `run`.
+fn render<S: Serialize>(c: &RigConfig, run: &RigRun<S>) -> Result<Output> {
     let mut out = Output::text(if c.json {
-        format::json_text(&json_value(&run))
+        format::json_text(&json_value(run))
     } else {
-        table(&run)
+        table(run)
     });
     if let Some(path) = &c.csv {
         out.file(
@@ -53,16 +95,82 @@ pub fn run(c: RigConfig) -> Result<Output> {
         );
     }
     if let Some(f) = &c.plot {
-        out.file(&f.path, plot::render(&loop_figure(&run), f.format)?);
+        out.file(&f.path, plot::render(&loop_figure(run), f.format)?);
     }
     if let Some(f) = &c.plot_time {
-        out.file(&f.path, plot::render(&time_figure(&run), f.format)?);
+        out.file(&f.path, plot::render(&time_figure(run), f.format)?);
     }
     Ok(out)
 }
 
+/// What `--json` and the heading say of a stroke record (SI).
+#[derive(Clone, Debug, Serialize)]
+pub struct RecordJson {
+    /// The file.
+    pub file: String,
+    /// Samples read.
+    pub samples: usize,
+    /// The record's length, one repetition (s).
+    pub duration: f64,
+    /// Median time step (s).
+    pub median_step: f64,
+    /// Units the columns were read in.
+    pub units: Units,
+    /// Where the velocity comes from: "smoothing spline", "interpolating spline" or
+    /// "velocity column".
+    pub velocity_from: &'static str,
+    /// The smoothing spline's cutoff (Hz), if smoothed.
+    pub smoothing_hz: Option<f64>,
+    /// Smallest and largest stroke of the motion (m).
+    pub stroke_min: f64,
+    pub stroke_max: f64,
+}
+
+impl RecordJson {
+    fn new(r: &RecordConfig) -> Self {
+        let (stroke_min, stroke_max) = r.record.stroke_range();
+        let (velocity_from, smoothing_hz) = match (r.file.velocity.is_some(), r.record.smoothing) {
+            (true, _) => ("velocity column", None),
+            (false, Smoothing::None) => ("interpolating spline", None),
+            (false, Smoothing::Cutoff(fc)) => ("smoothing spline", Some(fc)),
+        };
+        RecordJson {
+            file: r.path.display().to_string(),
+            samples: r.file.time.len(),
+            duration: r.record.duration,
+            median_step: stroke_record::median_step(&r.record.times),
+            units: r.file.units.clone(),
+            velocity_from,
+            smoothing_hz,
+            stroke_min,
+            stroke_max,
+        }
+    }
+
+    /// "data/x.csv: 101 samples at 10 kHz over 10.00 ms, stroke -0.2000 .. 0.2000 mm, ...".
+    fn describe(&self) -> String {
+        let velocity = match self.smoothing_hz {
+            Some(fc) => format!(
+                "velocity from a smoothing spline (cutoff {} Hz)",
+                sig(fc, 4)
+            ),
+            None => format!("velocity from the {}", self.velocity_from),
+        };
+        format!(
+            "stroke record {}: {} samples at {} kHz over {} ms, stroke {} .. {} mm, {}",
+            self.file,
+            self.samples,
+            sig(1e-3 / self.median_step, 4),
+            sig(self.duration * 1e3, 4),
+            sig(self.stroke_min * 1e3, 4),
+            sig(self.stroke_max * 1e3, 4),
+            velocity
+        )
+    }
+}
+
 /// The human-readable report.
-pub fn table(run: &RigRun) -> String {
+pub fn table<S>(run: &RigRun<S>) -> String {
     let r = &run.result;
     let m = &r.metrics;
     let p_amb = run.model.set.params.ambient_p;
@@ -122,7 +230,7 @@ pub fn table(run: &RigRun) -> String {
     format!(
         "tensioner rig: {}\nexcitation       {}\noperating point  {}\n\n{}\nsolver: {}; {:.1} ms\n{}",
         run.model.label(),
-        format::describe_excitation(&r.settings),
+        run.excitation,
         format::describe_operating(&r.operating, p_amb),
         t.render(),
         format::describe_stats(r),
@@ -133,10 +241,13 @@ pub fn table(run: &RigRun) -> String {
 
 /// The JSON object of the design notes (SI units), with the inputs used.
 #[derive(Serialize)]
-pub struct RigJson<'a> {
+pub struct RigJson<'a, S> {
     #[serde(flatten)]
     pub metrics: MetricsJson,
-    pub settings: &'a RigSettings,
+    pub settings: &'a S,
+    /// The stroke record, when one drove the plunger.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record: Option<&'a RecordJson>,
     pub operating: OperatingJson,
     pub params_file: Option<String>,
     pub parameters: ParamsJson<'a>,
@@ -146,11 +257,12 @@ pub struct RigJson<'a> {
 }
 
 /// The JSON shape of one experiment.
-pub fn json_value(run: &RigRun) -> RigJson<'_> {
+pub fn json_value<S>(run: &RigRun<S>) -> RigJson<'_, S> {
     let r = &run.result;
     RigJson {
         metrics: r.into(),
         settings: &r.settings,
+        record: run.record.as_ref(),
         operating: (&r.operating).into(),
         params_file: run.model.path.as_ref().map(|p| p.display().to_string()),
         parameters: ParamsJson(&run.model.set.params),
@@ -170,11 +282,11 @@ pub fn loop_series(samples: &[LoopSample], label: Option<String>) -> Series {
 }
 
 /// Title line naming the conditions of one experiment.
-fn conditions(run: &RigRun) -> String {
+fn conditions<S>(run: &RigRun<S>) -> String {
     let r = &run.result;
     format!(
         "{}, gap {} mm, oil {} °C, air {} %",
-        format::describe_excitation(&r.settings),
+        run.excitation,
         sig(run.model.set.params.leakage_h * 1e3, 3),
         sig(
             r.operating.temperature - hydraulic_tensioner::model::oil::CELSIUS,
@@ -185,7 +297,7 @@ fn conditions(run: &RigRun) -> String {
 }
 
 /// The hysteresis loop of one experiment.
-fn loop_figure(run: &RigRun) -> Figure {
+fn loop_figure<S>(run: &RigRun<S>) -> Figure {
     Figure::single(Panel {
         title: format!("Hysteresis loop: {}", conditions(run)),
         x_label: "plunger stroke [mm]".into(),
@@ -198,7 +310,7 @@ fn loop_figure(run: &RigRun) -> Figure {
 }
 
 /// Chamber pressure and flows over the periodic cycle, as in the paper's Figs. 13-14.
-fn time_figure(run: &RigRun) -> Figure {
+fn time_figure<S>(run: &RigRun<S>) -> Figure {
     let s = &run.result.loop_samples;
     let trace = |label: &str, f: &dyn Fn(&LoopSample) -> f64| Series {
         label: Some(label.into()),

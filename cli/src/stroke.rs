@@ -1,0 +1,449 @@
+//! `tensioner rig --stroke FILE`: reading a stroke record. The file is CSV or
+//! whitespace-separated, with a header naming the columns `time`, `stroke` and optionally
+//! `velocity`, each with its unit in brackets (`time[s],stroke[mm]`) or given by
+//! `--time-unit`, `--stroke-unit`, `--velocity-unit`; a name without a unit is SI (so a header
+//! `time,stroke` is in s and m). Blank lines and lines starting with `#` are skipped. Every
+//! refusal names the file's line (1-based, as an editor counts). The numbers are converted to
+//! SI here; the motion is [`hydraulic_tensioner::stroke_record`]'s.
+
+use anyhow::{bail, Result};
+use hydraulic_tensioner::model::chamber;
+use hydraulic_tensioner::stroke_record::{self, MAX_GAP};
+use hydraulic_tensioner::Params;
+use serde::Serialize;
+
+/// A column of the record.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Column {
+    Time,
+    Stroke,
+    Velocity,
+}
+
+impl Column {
+    fn name(self) -> &'static str {
+        match self {
+            Column::Time => "time",
+            Column::Stroke => "stroke",
+            Column::Velocity => "velocity",
+        }
+    }
+
+    /// The units a column may be in, with their factors to SI.
+    fn units(self) -> &'static [(&'static str, f64)] {
+        match self {
+            Column::Time => &[("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("µs", 1e-6)],
+            Column::Stroke => &[("m", 1.0), ("mm", 1e-3), ("um", 1e-6), ("µm", 1e-6)],
+            Column::Velocity => &[("m/s", 1.0), ("mm/s", 1e-3), ("um/s", 1e-6), ("µm/s", 1e-6)],
+        }
+    }
+
+    /// The factor to SI of `unit`, or the message refusing it.
+    fn factor(self, unit: &str) -> Result<f64, String> {
+        self.units()
+            .iter()
+            .find(|(u, _)| *u == unit)
+            .map(|(_, f)| *f)
+            .ok_or_else(|| {
+                let known: Vec<&str> = self.units().iter().map(|(u, _)| *u).collect();
+                format!(
+                    "unknown {} unit \"{}\" (known: {})",
+                    self.name(),
+                    unit,
+                    known.join(", ")
+                )
+            })
+    }
+}
+
+/// Units given on the command line, which a header without units takes.
+#[derive(Clone, Debug, Default)]
+pub struct UnitFlags {
+    /// `--time-unit`.
+    pub time: Option<String>,
+    /// `--stroke-unit`.
+    pub stroke: Option<String>,
+    /// `--velocity-unit`.
+    pub velocity: Option<String>,
+}
+
+impl UnitFlags {
+    fn of(&self, c: Column) -> Option<&str> {
+        match c {
+            Column::Time => self.time.as_deref(),
+            Column::Stroke => self.stroke.as_deref(),
+            Column::Velocity => self.velocity.as_deref(),
+        }
+        .map(str::trim)
+    }
+}
+
+/// The record as read, in SI, with the line of every sample.
+#[derive(Clone, Debug)]
+pub struct RecordFile {
+    /// Times (s).
+    pub time: Vec<f64>,
+    /// Stroke into the housing (m).
+    pub stroke: Vec<f64>,
+    /// Velocity (m/s), if the file has the column.
+    pub velocity: Option<Vec<f64>>,
+    /// The file's line of each sample (1-based).
+    pub lines: Vec<usize>,
+    /// The unit each column was read in.
+    pub units: Units,
+}
+
+/// The units a record was read in, as named in the file or the flags.
+#[derive(Clone, Debug, Serialize)]
+pub struct Units {
+    /// Time unit.
+    pub time: String,
+    /// Stroke unit.
+    pub stroke: String,
+    /// Velocity unit, if there is a velocity column.
+    pub velocity: Option<String>,
+}
+
+/// Splits a data line: at commas when it has any, else at runs of whitespace.
+fn fields(line: &str) -> Vec<&str> {
+    if line.contains(',') {
+        line.split(',').map(str::trim).collect()
+    } else {
+        line.split_whitespace().collect()
+    }
+}
+
+/// The header's fields, a unit in brackets kept with its name (`time [s]` is one field in a
+/// whitespace-separated header).
+fn header_fields(line: &str) -> Vec<String> {
+    if line.contains(',') {
+        return line.split(',').map(|f| f.trim().to_string()).collect();
+    }
+    let mut out: Vec<String> = Vec::new();
+    for tok in line.split_whitespace() {
+        match out.last_mut() {
+            Some(last) if tok.starts_with('[') || tok.starts_with('(') => last.push_str(tok),
+            _ => out.push(tok.to_string()),
+        }
+    }
+    out
+}
+
+/// `name[unit]`, `name (unit)` or `name` -> (name, unit).
+fn name_and_unit(field: &str) -> Result<(String, Option<String>), String> {
+    let field = field.trim();
+    for (open, close) in [('[', ']'), ('(', ')')] {
+        if let Some(i) = field.find(open) {
+            let rest = &field[i + open.len_utf8()..];
+            let unit = rest.strip_suffix(close).ok_or_else(|| {
+                format!("column \"{}\": the unit must end with '{}'", field, close)
+            })?;
+            return Ok((
+                field[..i].trim().to_lowercase(),
+                Some(unit.trim().to_string()),
+            ));
+        }
+    }
+    Ok((field.to_lowercase(), None))
+}
+
+/// Parses a record from `text`; `label` names it in messages (the path).
+pub fn parse(text: &str, label: &str, flags: &UnitFlags) -> Result<RecordFile> {
+    let at = |line: usize| format!("{}, line {}", label, line);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (header_line, header) = match lines.next() {
+        Some(h) => h,
+        None => bail!(
+            "{}: no header: the record needs a first line naming its columns, e.g. time[s],stroke[mm]",
+            label
+        ),
+    };
+    // Columns in the file's order, with their factors to SI.
+    let mut columns: Vec<(Column, f64)> = Vec::new();
+    let mut units: Vec<(Column, String)> = Vec::new();
+    for field in header_fields(header) {
+        let (name, unit) =
+            name_and_unit(&field).map_err(|e| anyhow::anyhow!("{}: {}", at(header_line), e))?;
+        let column = match name.as_str() {
+            "time" | "t" => Column::Time,
+            "stroke" | "s" => Column::Stroke,
+            "velocity" | "v" => Column::Velocity,
+            _ => bail!(
+                "{}: unknown column \"{}\" in the header: the columns are time, stroke and optionally velocity",
+                at(header_line),
+                field
+            ),
+        };
+        if columns.iter().any(|(c, _)| *c == column) {
+            bail!("{}: column {} given twice", at(header_line), column.name());
+        }
+        let flag = flags.of(column);
+        let unit = match (unit, flag) {
+            (Some(u), Some(f)) if u != f => bail!(
+                "{}: the header gives {} in {}, --{}-unit in {}: give one",
+                at(header_line),
+                column.name(),
+                u,
+                column.name(),
+                f
+            ),
+            (Some(u), _) => u,
+            (None, Some(f)) => f.to_string(),
+            (None, None) => column.units()[0].0.to_string(),
+        };
+        let factor = column
+            .factor(&unit)
+            .map_err(|e| anyhow::anyhow!("{}: {}", at(header_line), e))?;
+        columns.push((column, factor));
+        units.push((column, unit));
+    }
+    for needed in [Column::Time, Column::Stroke] {
+        if !columns.iter().any(|(c, _)| *c == needed) {
+            bail!(
+                "{}: the header \"{}\" has no {} column (it needs time and stroke, optionally velocity)",
+                at(header_line),
+                header,
+                needed.name()
+            );
+        }
+    }
+    let has_velocity = columns.iter().any(|(c, _)| *c == Column::Velocity);
+    if flags.velocity.is_some() && !has_velocity {
+        bail!(
+            "{}: --velocity-unit is given but the record has no velocity column",
+            at(header_line)
+        );
+    }
+    let unit_of = |c: Column| units.iter().find(|(u, _)| *u == c).map(|(_, s)| s.clone());
+    let mut rec = RecordFile {
+        time: Vec::new(),
+        stroke: Vec::new(),
+        velocity: has_velocity.then(Vec::new),
+        lines: Vec::new(),
+        units: Units {
+            time: unit_of(Column::Time).expect("checked"),
+            stroke: unit_of(Column::Stroke).expect("checked"),
+            velocity: unit_of(Column::Velocity),
+        },
+    };
+    for (n, line) in lines {
+        let f = fields(line);
+        if f.len() != columns.len() {
+            bail!(
+                "{}: {} fields, the header has {} columns",
+                at(n),
+                f.len(),
+                columns.len()
+            );
+        }
+        for (text, (column, factor)) in f.iter().zip(&columns) {
+            let x: f64 = match text.parse() {
+                Ok(x) => x,
+                Err(_) => bail!("{}: {} \"{}\" is not a number", at(n), column.name(), text),
+            };
+            if !x.is_finite() {
+                bail!(
+                    "{}: {} is {}: every value must be finite",
+                    at(n),
+                    column.name(),
+                    text
+                );
+            }
+            let x = x * factor;
+            match column {
+                Column::Time => rec.time.push(x),
+                Column::Stroke => rec.stroke.push(x),
+                Column::Velocity => rec.velocity.as_mut().expect("has the column").push(x),
+            }
+        }
+        rec.lines.push(n);
+    }
+    // Order, repeats, gaps and the count, by the library's check, named by line.
+    stroke_record::check_samples(&rec.time, &rec.stroke, rec.velocity.as_deref(), MAX_GAP)
+        .map_err(|e| {
+            if rec.time.len() < stroke_record::MIN_SAMPLES {
+                anyhow::anyhow!("{}: {}", label, e.message)
+            } else {
+                anyhow::anyhow!("{}: {}", at(rec.lines[e.index]), e.message)
+            }
+        })?;
+    Ok(rec)
+}
+
+/// Refuses the first sample whose stroke leaves no chamber ([`chamber::check_stroke`]).
+pub fn check_chamber(rec: &RecordFile, params: &Params, label: &str) -> Result<()> {
+    for (s, line) in rec.stroke.iter().zip(&rec.lines) {
+        if let Err(e) = chamber::check_stroke(params, *s) {
+            bail!("{}, line {}: stroke {} m: {}", label, line, s, e);
+        }
+    }
+    Ok(())
+}
+
+/// Where a periodic record's end fails to meet its start: `None` when both the stroke (within
+/// 1 % of its range) and the velocity (within 5 % of its range) meet, else the message. The
+/// end velocities are the slopes of least-squares quadratics through a few samples at each end,
+/// robust to noise.
+pub fn closure_mismatch(rec: &RecordFile, velocity: &[f64]) -> Option<String> {
+    let n = rec.time.len();
+    let range = |x: &[f64]| {
+        let lo = x.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        hi - lo
+    };
+    let ds = rec.stroke[n - 1] - rec.stroke[0];
+    let (v0, v1) = match &rec.velocity {
+        Some(v) => (v[0], v[n - 1]),
+        None => {
+            let k = (n / 20).clamp(5, 25);
+            (
+                stroke_record::end_slope(&rec.time, &rec.stroke, true, k),
+                stroke_record::end_slope(&rec.time, &rec.stroke, false, k),
+            )
+        }
+    };
+    let dv = v1 - v0;
+    let (s_range, v_range) = (range(&rec.stroke), range(velocity));
+    if ds.abs() <= 0.01 * s_range && dv.abs() <= 0.05 * v_range {
+        return None;
+    }
+    Some(format!(
+        "the record's end does not meet its start (line {} against line {}): stroke {:+.4} mm \
+         ({:+.1} % of its range, tolerance 1 %), velocity {:+.4} m/s ({:+.1} % of its range, \
+         tolerance 5 %); each repetition jumps there, smoothed by the periodic spline",
+        rec.lines[n - 1],
+        rec.lines[0],
+        ds * 1e3,
+        100.0 * ds / s_range.max(f64::MIN_POSITIVE),
+        dv,
+        100.0 * dv / v_range.max(f64::MIN_POSITIVE),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str) -> Result<RecordFile> {
+        parse(text, "r.csv", &UnitFlags::default())
+    }
+
+    fn err(text: &str) -> String {
+        parse_str(text).unwrap_err().to_string()
+    }
+
+    const GOOD: &str = "time,stroke\n0,0\n0.001,1e-5\n0.002,2e-5\n0.003,1e-5\n0.004,0\n";
+
+    #[test]
+    fn a_plain_header_is_seconds_and_metres() {
+        let r = parse_str(GOOD).unwrap();
+        assert_eq!(r.time, [0.0, 0.001, 0.002, 0.003, 0.004]);
+        assert_eq!(r.stroke[2], 2e-5);
+        assert_eq!(r.lines, [2, 3, 4, 5, 6]);
+        assert!(r.velocity.is_none());
+    }
+
+    #[test]
+    fn units_from_the_header_or_the_flags() {
+        let mm = "# a comment\ntime[ms] stroke [mm]\n\n0 0\n1 0.01\n2 0.02\n3 0.01\n4 0\n";
+        let r = parse_str(mm).unwrap();
+        let si = parse_str(GOOD).unwrap();
+        for i in 0..5 {
+            assert!((r.time[i] - si.time[i]).abs() < 1e-18);
+            assert!((r.stroke[i] - si.stroke[i]).abs() < 1e-18);
+        }
+        assert_eq!(r.lines[0], 4);
+        let flags = UnitFlags {
+            time: Some("ms".into()),
+            stroke: Some("um".into()),
+            velocity: None,
+        };
+        let r = parse("time,stroke\n0,0\n1,10\n2,20\n3,10\n4,0\n", "r.csv", &flags).unwrap();
+        assert!((r.stroke[2] - 2e-5).abs() < 1e-18 && (r.time[4] - 0.004).abs() < 1e-18);
+        let r = parse_str("t[s],s[m],v[mm/s]\n0,0,1\n1,0,1\n2,0,1\n3,0,1\n").unwrap();
+        assert_eq!(r.velocity.unwrap()[0], 1e-3);
+        // A flag that contradicts the header.
+        let flags = UnitFlags {
+            stroke: Some("m".into()),
+            ..UnitFlags::default()
+        };
+        let e = parse("time,stroke[mm]\n", "r.csv", &flags)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 1") && e.contains("--stroke-unit"), "{}", e);
+    }
+
+    #[test]
+    fn bad_files_name_the_line() {
+        let cases: &[(&str, &str)] = &[
+            ("", "no header"),
+            (
+                "time,stroke[furlong]\n",
+                "r.csv, line 1: unknown stroke unit \"furlong\"",
+            ),
+            ("time[h],stroke\n", "r.csv, line 1: unknown time unit \"h\""),
+            ("time,force\n", "r.csv, line 1: unknown column \"force\""),
+            (
+                "time\n0\n",
+                "r.csv, line 1: the header \"time\" has no stroke column",
+            ),
+            (
+                "stroke\n0\n",
+                "r.csv, line 1: the header \"stroke\" has no time column",
+            ),
+            (
+                "time,stroke,time\n",
+                "r.csv, line 1: column time given twice",
+            ),
+            (
+                "time,stroke\n0,0\n1,0\n2\n",
+                "r.csv, line 4: 1 fields, the header has 2 columns",
+            ),
+            (
+                "time,stroke\n0,0\n1,abc\n",
+                "r.csv, line 3: stroke \"abc\" is not a number",
+            ),
+            ("time,stroke\n0,0\n1,NaN\n", "r.csv, line 3: stroke is NaN"),
+            ("time,stroke\n0,0\ninf,0\n", "r.csv, line 3: time is inf"),
+            (
+                "time,stroke\n0,0\n1,0\n1,0\n2,0\n",
+                "r.csv, line 4: time 1 s repeats the previous sample's time",
+            ),
+            (
+                "time,stroke\n0,0\n2,0\n1,0\n3,0\n",
+                "r.csv, line 4: time 1 s is before the previous sample's time",
+            ),
+            (
+                "time,stroke\n0,0\n1,0\n2,0\n3,0\n4,0\n50,0\n",
+                "r.csv, line 7: a gap: the time step 46 s",
+            ),
+            (
+                "time,stroke\n0,0\n1,0\n2,0\n",
+                "r.csv: 3 samples are too few",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = err(text);
+            assert!(e.contains(want), "{:?}: {}", text, e);
+        }
+    }
+
+    #[test]
+    fn a_stroke_beyond_the_chamber_names_its_line() {
+        let p = Params::default();
+        let limit = p.chamber_v0 / (std::f64::consts::PI * p.plunger_r * p.plunger_r);
+        let text = format!(
+            "time,stroke\n0,0\n1,0\n2,{}\n3,{}\n4,0\n",
+            0.5 * limit,
+            1.5 * limit
+        );
+        let r = parse_str(&text).unwrap();
+        let e = check_chamber(&r, &p, "r.csv").unwrap_err().to_string();
+        assert!(e.starts_with("r.csv, line 5: stroke"), "{}", e);
+        assert!(e.contains("chamber volume"), "{}", e);
+    }
+}

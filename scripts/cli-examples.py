@@ -5,8 +5,8 @@ Every fenced block of docs/cli.md whose first line starts with `$ ` is a shell s
 `$ ` line is a command, the lines after it (to the next `$ ` line or the block's end) its
 output. This script runs each block as one bash script (so `echo $?` sees the command before
 it), with the `tensioner` binary given on PATH, in a scratch folder that has a `docs/img/` for
-the plots the examples write; a command of the form `... --params NAME.json  # CONTENT` gets
-NAME.json with CONTENT first.
+the plots the examples write and the repository's `data/` (linked); a command of the form
+`... --params NAME.json  # CONTENT` gets NAME.json with CONTENT first.
 
 usage: scripts/cli-examples.py --write|--check [--tensioner PATH]
   --write   replace the outputs in docs/cli.md with what the program prints now, and the
@@ -54,14 +54,17 @@ def sessions(text):
 
 def run_session(commands, tensioner, scratch):
     """The outputs of one session's commands, run as one script in `scratch`."""
-    script = ["set +e"]
+    # Each command in braces with its own line, so that a trailing `# comment` cannot swallow
+    # the redirection; `$?` is restored after the marker so that `echo $?` sees the command
+    # before it, not the marker's echo.
+    script = ["set +e", "status=0"]
     for line, _ in commands:
         cmd = line[2:]
         files = re.search(r"--params\s+(\S+\.json)\s+#\s*(\{.*\})\s*$", cmd)
         if files:
             (scratch / files.group(1)).write_text(files.group(2) + "\n")
-        script.append(f"echo {MARK}")
-        script.append(f"{cmd} 2>&1")
+        script.append(f"echo {MARK}; (exit $status)")
+        script.append(f"{{ {cmd}\n}} 2>&1; status=$?")
     env = dict(os.environ, PATH=f"{Path(tensioner).resolve().parent}:{os.environ['PATH']}")
     done = subprocess.run(["bash", "-c", "\n".join(script)], cwd=scratch, env=env,
                           capture_output=True, text=True, timeout=600)
@@ -79,6 +82,8 @@ def regenerate(text, tensioner, images_to=None):
     with tempfile.TemporaryDirectory() as tmp:
         scratch = Path(tmp)
         (scratch / "docs" / "img").mkdir(parents=True)
+        # The repository's data files (example records), read-only by convention.
+        (scratch / "data").symlink_to(ROOT / "data")
         for start, end, commands in sessions(text):
             outputs = run_session(commands, tensioner, scratch)
             body = "".join(line + "\n" + "".join(o + "\n" for o in output)

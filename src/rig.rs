@@ -384,19 +384,14 @@ pub fn run_observed(
         amplitude: settings.amplitude,
         omega: 2.0 * PI * settings.frequency,
     };
-    let cycles = Cycles {
-        period: 1.0 / settings.frequency,
-        samples: settings.samples_per_cycle,
-        min_cycles: settings.min_cycles,
-        max_cycles: settings.max_cycles,
-        periodic_tolerance: settings.periodic_tolerance,
-        solver_tolerance: settings.solver_tolerance,
-        min_steps_per_cycle: settings.min_steps_per_cycle,
-        max_steps: settings.max_steps,
-    };
+    // The sine's numerics, as a record's played until periodic: the same loop.
+    let cycles =
+        RecordSettings::from_rig(settings, Repeat::UntilPeriodic, settings.samples_per_cycle);
+    let period = 1.0 / settings.frequency;
     run_cycles(
         params,
         operating,
+        period,
         &cycles,
         &Drive::Sine(excitation),
         observe,
@@ -450,19 +445,15 @@ pub fn run_record(
     if !(lo.is_finite() && record.duration > 0.0) {
         return Err(RigError::Setting("the record has no extent".into()));
     }
-    let (min_cycles, max_cycles) = settings.cycle_bounds();
-    let cycles = Cycles {
-        period: record.duration,
-        samples: settings.samples_per_cycle,
-        min_cycles,
-        max_cycles,
-        periodic_tolerance: settings.periodic_tolerance,
-        solver_tolerance: settings.solver_tolerance,
-        min_steps_per_cycle: settings.min_steps_per_cycle,
-        max_steps: settings.max_steps,
-    };
-    run_cycles(params, operating, &cycles, &Drive::Record(record), observe)
-        .map(|r| r.with_settings(*settings))
+    run_cycles(
+        params,
+        operating,
+        record.duration,
+        settings,
+        &Drive::Record(record),
+        observe,
+    )
+    .map(|r| r.with_settings(*settings))
 }
 
 /// What drives the plunger over one cycle.
@@ -507,18 +498,6 @@ impl Drive<'_> {
     }
 }
 
-/// The cycle and the numerical settings of a run.
-struct Cycles {
-    period: f64,
-    samples: usize,
-    min_cycles: usize,
-    max_cycles: usize,
-    periodic_tolerance: f64,
-    solver_tolerance: f64,
-    min_steps_per_cycle: f64,
-    max_steps: u64,
-}
-
 impl CycleResult<()> {
     fn with_settings<S>(self, settings: S) -> CycleResult<S> {
         CycleResult {
@@ -535,15 +514,17 @@ impl CycleResult<()> {
     }
 }
 
-/// Runs cycles of `drive` from rest until the cycle repeats (or `max_cycles`).
+/// Runs cycles of `drive`, each `period` long, from rest: `c`'s repetitions, or until the
+/// cycle repeats.
 fn run_cycles(
     params: &Params,
     operating: Operating,
-    c: &Cycles,
+    period: f64,
+    c: &RecordSettings,
     drive: &Drive<'_>,
     observe: &mut dyn FnMut(usize, &CycleMetrics),
 ) -> Result<CycleResult<()>, RigError> {
-    let period = c.period;
+    let (min_cycles, max_cycles) = c.cycle_bounds();
     let mut sim = RigSimulation::with_method(
         params,
         operating,
@@ -553,7 +534,7 @@ fn run_cycles(
     )?;
     sim.set_max_step(period / c.min_steps_per_cycle);
 
-    let n = c.samples;
+    let n = c.samples_per_cycle;
     // The grid's phases are the same every cycle: the motion there is evaluated once, at the
     // first cycle's times (which also keeps the sine's argument small).
     let grid: Vec<(f64, Kinematics)> = (0..=n)
@@ -566,7 +547,7 @@ fn run_cycles(
     let mut samples = Vec::with_capacity(n + 1);
     let mut periodic = false;
     let mut air = SlowAir::new(params.oil_air_solubility > 0.0, sim.free_air());
-    for cycle in 0..c.max_cycles {
+    for cycle in 0..max_cycles {
         let t_start = cycle as f64 * period;
         let t_end = (cycle + 1) as f64 * period;
         samples.clear();
@@ -588,7 +569,7 @@ fn run_cycles(
                          --min-steps-per-cycle or the tolerance",
                         steps,
                         cycle + 1,
-                        c.max_cycles,
+                        max_cycles,
                         sim.time()
                     )));
                 }
@@ -617,7 +598,7 @@ fn run_cycles(
         history.push(metrics);
         observe(history.len(), &metrics);
         let air_settled = air.end_of_cycle(&mut sim, c.periodic_tolerance);
-        if cycle + 1 >= c.min_cycles
+        if cycle + 1 >= min_cycles
             && air_settled
             && change.map_or(false, |ch| ch < c.periodic_tolerance)
         {

@@ -124,6 +124,9 @@ pub struct RecordJson {
     /// Smallest and largest stroke of the motion (m).
     pub stroke_min: f64,
     pub stroke_max: f64,
+    /// How often it was played (in `settings` too).
+    #[serde(skip)]
+    pub repeat: Repeat,
 }
 
 impl RecordJson {
@@ -144,6 +147,7 @@ impl RecordJson {
             smoothing_hz,
             stroke_min,
             stroke_max,
+            repeat: r.settings.repeat,
         }
     }
 
@@ -213,15 +217,25 @@ pub fn table<S>(run: &RigRun<S>) -> String {
         "mm",
     );
     row("energy per cycle (loop area)", sig(m.energy, 4), "J");
-    row(
-        "cycles to periodic steady state",
-        r.cycles.to_string(),
-        if r.periodic {
-            "periodic"
-        } else {
-            "NOT periodic (max cycles reached)"
-        },
-    );
+    let repeat = run.record.as_ref().map(|rec| rec.repeat);
+    let (what, verdict) = match (repeat, r.periodic) {
+        (None | Some(Repeat::UntilPeriodic), true) => {
+            ("cycles to periodic steady state", "periodic")
+        }
+        (None | Some(Repeat::UntilPeriodic), false) => (
+            "cycles to periodic steady state",
+            "NOT periodic (max cycles reached)",
+        ),
+        (Some(Repeat::Times(1)), _) => ("repetitions of the record", "played once"),
+        (Some(Repeat::Times(_)), true) => {
+            ("repetitions of the record", "periodic (the last two agree)")
+        }
+        (Some(Repeat::Times(_)), false) => (
+            "repetitions of the record",
+            "NOT periodic (the last two differ)",
+        ),
+    };
+    row(what, r.cycles.to_string(), verdict);
     let warnings: String = r
         .warnings
         .iter()

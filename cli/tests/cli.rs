@@ -545,3 +545,247 @@ fn a_run_over_its_step_budget_stops_with_the_budget_named_and_writes_nothing() {
     assert!(stderr(&o).contains("50 integrator steps"), "{}", stderr(&o));
     assert!(dir.names().is_empty(), "{:?}", dir.names());
 }
+
+/// One period of `amp_mm sin(2 pi f t)` sampled at `fs`, the closing sample included, as
+/// `time[ms],stroke[mm]` (or with the velocity in mm/s).
+fn sine_record(f: f64, amp_mm: f64, fs: f64, velocity: bool) -> String {
+    let n = (fs / f).round() as usize;
+    let w = 2.0 * std::f64::consts::PI * f;
+    let mut out = String::from(if velocity {
+        "time[ms],stroke[mm],velocity[mm/s]\n"
+    } else {
+        "time[ms],stroke[mm]\n"
+    });
+    for i in 0..=n {
+        let t = i as f64 / fs;
+        out.push_str(&format!("{},{}", t * 1e3, amp_mm * (w * t).sin()));
+        if velocity {
+            out.push_str(&format!(",{}", amp_mm * w * (w * t).cos()));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The forces of a loop CSV written by `rig --csv`.
+fn loop_forces(path: &Path) -> Vec<f64> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
+        .collect()
+}
+
+/// Largest force difference over the loop, relative to the peak force.
+fn loop_difference(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let peak = a.iter().cloned().fold(0.0, f64::max);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / peak
+}
+
+#[test]
+fn a_sine_record_gives_the_sines_peak_force_and_loop() {
+    // The paper's baseline, 0.2 mm at 100 Hz, written at 10 kHz: the rig's sine against the
+    // record played until periodic, its loop at the same 401 phases. Measured (peak force,
+    // energy per cycle, largest loop force difference over the peak force): the default
+    // smoothing (1 kHz cutoff: a 100 Hz amplitude kept to 1 - 1e-4) -1.0e-4, -1.8e-4, 1.0e-4;
+    // the interpolating spline and the exact velocity column +3.8e-7, +2.1e-5, 3.8e-6 (the
+    // energy's quadrature points fall between samples, where the quadratics' velocity is
+    // off by up to 1.6e-4). Tolerances about three times those.
+    let dir = Scratch::new("stroke-sine");
+    std::fs::write(dir.path("sine.csv"), sine_record(100.0, 0.2, 1e4, false)).unwrap();
+    std::fs::write(dir.path("sine-v.csv"), sine_record(100.0, 0.2, 1e4, true)).unwrap();
+    let sine_csv = dir.arg("sine-loop.csv");
+    let sine = json(&["rig", "--json", "--csv", &sine_csv]);
+    let sine_loop = loop_forces(&dir.path("sine-loop.csv"));
+    for (file, smoothing, peak_tol, energy_tol, loop_tol) in [
+        ("sine.csv", None, 3e-4, 5e-4, 3e-4),
+        ("sine.csv", Some("none"), 1e-5, 1e-4, 2e-5),
+        ("sine-v.csv", None, 1e-5, 1e-4, 2e-5),
+    ] {
+        let (record, out) = (dir.arg(file), dir.arg("record-loop.csv"));
+        let mut args = vec![
+            "rig", "--json", "--stroke", &record, "--repeat", "periodic", "--csv", &out,
+        ];
+        if let Some(s) = smoothing {
+            args.extend(["--smoothing-hz", s]);
+        }
+        let v = json(&args);
+        let rel = number(&v, "peak_force") / number(&sine, "peak_force") - 1.0;
+        assert!(
+            rel.abs() < peak_tol,
+            "{} {:?}: peak force {:+e}",
+            file,
+            smoothing,
+            rel
+        );
+        let e = number(&v, "energy_per_cycle") / number(&sine, "energy_per_cycle") - 1.0;
+        let d = loop_difference(&sine_loop, &loop_forces(&dir.path("record-loop.csv")));
+        assert!(
+            e.abs() < energy_tol,
+            "{} {:?}: energy {:+e}",
+            file,
+            smoothing,
+            e
+        );
+        assert!(d < loop_tol, "{} {:?}: loop {:e}", file, smoothing, d);
+        assert_eq!(v["periodic"], Value::Bool(true));
+        assert_eq!(
+            v["settings"]["repeat"],
+            Value::String("UntilPeriodic".into())
+        );
+        assert_eq!(v["record"]["samples"], serde_json::json!(101));
+    }
+}
+
+#[test]
+fn record_units_from_the_header_or_the_flags_agree() {
+    // The same record in mm and ms, in m and s, and whitespace-separated without units given
+    // by the flags (um and us): the same run to rounding.
+    let dir = Scratch::new("stroke-units");
+    let mm = sine_record(200.0, 0.1, 1e4, false);
+    let si: String = std::iter::once("time,stroke".to_string())
+        .chain(mm.lines().skip(1).map(|l| {
+            let (t, s) = l.split_once(',').unwrap();
+            let (t, s): (f64, f64) = (t.parse().unwrap(), s.parse().unwrap());
+            format!("{},{}", t * 1e-3, s * 1e-3)
+        }))
+        .map(|l| l + "\n")
+        .collect();
+    let micro: String = std::iter::once("# whitespace, units by flags\ntime stroke".to_string())
+        .chain(mm.lines().skip(1).map(|l| {
+            let (t, s) = l.split_once(',').unwrap();
+            let (t, s): (f64, f64) = (t.parse().unwrap(), s.parse().unwrap());
+            format!("{}   {}", t * 1e3, s * 1e3)
+        }))
+        .map(|l| l + "\n")
+        .collect();
+    std::fs::write(dir.path("mm.csv"), &mm).unwrap();
+    std::fs::write(dir.path("si.csv"), &si).unwrap();
+    std::fs::write(dir.path("micro.txt"), &micro).unwrap();
+    let peak = |extra: &[&str]| {
+        let mut args = vec!["rig", "--json", "--repeat", "2"];
+        args.extend(extra);
+        let v = json(&args);
+        (number(&v, "peak_force"), v["record"]["units"].clone())
+    };
+    let (a, units) = peak(&["--stroke", &dir.arg("mm.csv")]);
+    assert_eq!(
+        units,
+        serde_json::json!({"time": "ms", "stroke": "mm", "velocity": null})
+    );
+    let (b, units) = peak(&["--stroke", &dir.arg("si.csv")]);
+    assert_eq!(
+        units,
+        serde_json::json!({"time": "s", "stroke": "m", "velocity": null})
+    );
+    let (c, _) = peak(&[
+        "--stroke",
+        &dir.arg("micro.txt"),
+        "--time-unit",
+        "us",
+        "--stroke-unit",
+        "um",
+    ]);
+    assert!(
+        (a / b - 1.0).abs() < 1e-9 && (a / c - 1.0).abs() < 1e-9,
+        "{} {} {}",
+        a,
+        b,
+        c
+    );
+    // The same numbers read as metres are 1000 times the stroke: beyond the chamber.
+    let o = run(&["rig", "--stroke", &dir.arg("micro.txt")]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains("micro.txt, line 4: stroke") && e.contains("chamber volume"),
+        "{}",
+        e
+    );
+    // A unit the header gives and a flag contradicts, and an unknown unit.
+    let o = run(&["rig", "--stroke", &dir.arg("mm.csv"), "--stroke-unit", "m"]);
+    assert!(
+        stderr(&o).contains("mm.csv, line 1: the header gives stroke in mm"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run(&["rig", "--stroke", &dir.arg("si.csv"), "--time-unit", "h"]);
+    assert!(
+        stderr(&o).contains("si.csv, line 1: unknown time unit \"h\""),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn bad_records_name_the_line_and_write_nothing() {
+    let dir = Scratch::new("stroke-bad");
+    let cases = [
+        (
+            "unsorted.csv",
+            "time,stroke\n0,0\n2e-3,0\n1e-3,0\n3e-3,0\n",
+            "line 4: time 0.001 s is before",
+        ),
+        (
+            "nan.csv",
+            "time,stroke\n0,0\n1e-3,nan\n2e-3,0\n3e-3,0\n",
+            "line 3: stroke is nan",
+        ),
+        (
+            "gap.csv",
+            "time,stroke\n0,0\n1e-3,0\n2e-3,0\n3e-3,0\n5e-2,0\n",
+            "line 6: a gap",
+        ),
+        (
+            "columns.csv",
+            "time\n0\n1e-3\n",
+            "line 1: the header \"time\" has no stroke column",
+        ),
+    ];
+    for (name, text, want) in cases {
+        std::fs::write(dir.path(name), text).unwrap();
+        let out = dir.arg("never.csv");
+        let o = run(&["rig", "--stroke", &dir.arg(name), "--csv", &out]);
+        assert_eq!(o.status.code(), Some(1), "{}", name);
+        let e = stderr(&o);
+        assert!(
+            e.starts_with("error: ") && e.contains(&format!("{}, {}", name, want)),
+            "{}",
+            e
+        );
+        assert!(!e.contains("panicked"), "{}", e);
+        assert!(!dir.path("never.csv").exists());
+    }
+}
+
+#[test]
+fn a_record_that_does_not_close_is_repeated_with_a_warning() {
+    // Half a sine period: its end (stroke 0, velocity -max) does not meet its start (0, +max).
+    let dir = Scratch::new("stroke-open");
+    let full = sine_record(100.0, 0.1, 1e4, false);
+    let half: String = full
+        .lines()
+        .take(1 + 51)
+        .map(|l| format!("{}\n", l))
+        .collect();
+    std::fs::write(dir.path("half.csv"), half).unwrap();
+    let once = ok(&["rig", "--stroke", &dir.arg("half.csv")]);
+    assert!(
+        once.contains("played once") && !once.contains("warning"),
+        "{}",
+        once
+    );
+    let twice = ok(&["rig", "--stroke", &dir.arg("half.csv"), "--repeat", "2"]);
+    assert!(
+        twice
+            .contains("warning: the record's end does not meet its start (line 52 against line 2)"),
+        "{}",
+        twice
+    );
+}

@@ -7,17 +7,20 @@ would give it: white noise of 1 um RMS (a fixed, self-contained generator, so th
 same on every machine) and 0.1 um resolution. The last row closes the revolution (its phase is
 the first row's), as `--repeat` expects. Time in ms, stroke in mm, as the header says.
 
-usage: scripts/make-stroke-record.py [OUT]   (default data/stroke/two-orders-3000rpm.csv)
+usage: scripts/make-stroke-record.py [--noise MM] [OUT]
+  OUT      default data/stroke/two-orders-3000rpm.csv
+  --noise  RMS of the noise in mm (default 0.001; 0 gives the clean record, the reference of
+           the smoothing comparison in docs/cli.md)
 """
 
+import argparse
 import math
-import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 FS = 10_000.0          # Hz
 PERIOD = 0.020         # s: one revolution at 3000 rpm
-NOISE = 1e-3           # mm RMS
+NOISE = 1e-3           # mm RMS, the default
 
 
 def uniform(state):
@@ -28,7 +31,11 @@ def uniform(state):
 
 
 def main():
-    out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "data/stroke/two-orders-3000rpm.csv"
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", nargs="?", default=str(ROOT / "data/stroke/two-orders-3000rpm.csv"))
+    ap.add_argument("--noise", type=float, default=NOISE)
+    a = ap.parse_args()
+    out = Path(a.out)
     n = round(PERIOD * FS)
     state, rows = 20261216, ["time[ms],stroke[mm]"]
     for i in range(n + 1):
@@ -36,7 +43,7 @@ def main():
         s = 0.15 * math.sin(2 * math.pi * 100 * t) + 0.05 * math.sin(2 * math.pi * 200 * t + 0.6)
         state, u1 = uniform(state)
         state, u2 = uniform(state)
-        s += NOISE * math.sqrt(-2 * math.log(u1)) * math.cos(2 * math.pi * u2)   # Box-Muller
+        s += a.noise * math.sqrt(-2 * math.log(u1)) * math.cos(2 * math.pi * u2)   # Box-Muller
         rows.append(f"{t * 1e3:.1f},{s:.4f}")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(rows) + "\n")

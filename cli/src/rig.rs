@@ -21,6 +21,8 @@ pub struct RigRun<S = RigSettings> {
     pub elapsed: Duration,
     /// One line saying what drove the plunger.
     pub excitation: String,
+    /// The same, short enough for a plot's title.
+    pub title: String,
     /// The stroke record, when one drove it.
     pub record: Option<RecordJson>,
 }
@@ -52,8 +54,10 @@ pub fn run(c: RigConfig) -> Result<Output> {
                 .map_err(|e| anyhow!("rig: {}", e));
             bar.finish_and_clear();
             let result = result?;
+            let excitation = format::describe_excitation(&result.settings);
             let run = RigRun {
-                excitation: format::describe_excitation(&result.settings),
+                title: excitation.clone(),
+                excitation,
                 model: c.model.clone(),
                 result,
                 elapsed: start.elapsed(),
@@ -70,6 +74,13 @@ pub fn run(c: RigConfig) -> Result<Output> {
             let record = RecordJson::new(r);
             let run = RigRun {
                 excitation: record.describe(),
+                title: format!(
+                    "stroke record {}",
+                    r.path
+                        .file_name()
+                        .map_or(r.path.as_os_str(), |n| n)
+                        .to_string_lossy()
+                ),
                 model: c.model.clone(),
                 result,
                 elapsed: start.elapsed(),
@@ -300,7 +311,7 @@ fn conditions<S>(run: &RigRun<S>) -> String {
     let r = &run.result;
     format!(
         "{}, gap {} mm, oil {} °C, air {} %",
-        run.excitation,
+        run.title,
         sig(run.model.set.params.leakage_h * 1e3, 3),
         sig(
             r.operating.temperature - hydraulic_tensioner::model::oil::CELSIUS,

@@ -35,7 +35,7 @@ pub enum Smoothing {
 impl Smoothing {
     /// The default for samples `dt` apart: a cutoff at 1/10 of the sampling rate (1 kHz for a
     /// 10 kHz record). It keeps more than 99 % of the amplitude below `fs / 32` (300 Hz) and
-    /// cuts white stroke noise `sigma` to about `0.15 sigma fs` of velocity noise, 12 times
+    /// cuts white stroke noise `sigma` to about `0.15 sigma fs` of velocity noise, 8 times
     /// less than the interpolating spline (docs/cli.md argues the choice).
     pub fn default_for(dt: f64) -> Self {
         Smoothing::Cutoff(0.1 / dt)
@@ -551,6 +551,43 @@ mod tests {
             let amp = y[1000..3000].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert!((amp - 0.5).abs() < 0.01, "{} Hz: {}", f, amp);
         }
+    }
+
+    /// White noise of unit RMS (a fixed linear congruential generator, Box-Muller).
+    fn noise(n: usize) -> Vec<f64> {
+        let mut state: u64 = 12345;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let (u1, u2) = (uniform(), uniform());
+                (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn velocity_noise_is_what_docs_cli_md_says() {
+        // Stroke noise sigma = 1 at fs = 1: the slope's RMS noise is about 1.2 sigma fs
+        // interpolated and 0.15 sigma fs with the default cutoff fs / 10 (docs/cli.md).
+        let n = 20001;
+        let t: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let y = noise(n);
+        let rms = |smoothing| {
+            let (_, d) = smoothing_spline(&t, &y, lambda(smoothing, 1.0));
+            let mid = &d[100..n - 100];
+            (mid.iter().map(|v| v * v).sum::<f64>() / mid.len() as f64).sqrt()
+        };
+        let none = rms(Smoothing::None);
+        let default = rms(Smoothing::default_for(1.0));
+        // Measured 1.186 and 0.1487; the default's from its response, `2 pi f_c
+        // sqrt(2 f_c / fs int x^2 / (1 + x^4)^2 dx)` = 0.148 sigma fs.
+        assert!((none / 1.19 - 1.0).abs() < 0.1, "interpolating: {}", none);
+        assert!((default / 0.148 - 1.0).abs() < 0.1, "default: {}", default);
     }
 
     #[test]

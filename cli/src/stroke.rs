@@ -150,6 +150,8 @@ fn name_and_unit(field: &str) -> Result<(String, Option<String>), String> {
 /// Parses a record from `text`; `label` names it in messages (the path).
 pub fn parse(text: &str, label: &str, flags: &UnitFlags) -> Result<RecordFile> {
     let at = |line: usize| format!("{}, line {}", label, line);
+    // A byte-order mark, as spreadsheet programs write, is not part of the header.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -265,11 +267,10 @@ pub fn parse(text: &str, label: &str, flags: &UnitFlags) -> Result<RecordFile> {
     // Order, repeats, gaps and the count, by the library's check, named by line.
     stroke_record::check_samples(&rec.time, &rec.stroke, rec.velocity.as_deref(), MAX_GAP)
         .map_err(|e| {
-            if rec.time.len() < stroke_record::MIN_SAMPLES {
-                anyhow::anyhow!("{}: {}", label, e.message)
-            } else {
-                anyhow::anyhow!("{}: {}", at(rec.lines[e.index]), e.message)
-            }
+            // Too few samples: the last line read is where more were due.
+            let line = rec.lines.get(e.index).copied().unwrap_or(header_line);
+            let row = text.lines().nth(line - 1).unwrap_or("").trim();
+            anyhow::anyhow!("{} (\"{}\"): {}", at(line), row, e.message)
         })?;
     Ok(rec)
 }
@@ -411,19 +412,27 @@ mod tests {
             ("time,stroke\n0,0\ninf,0\n", "r.csv, line 3: time is inf"),
             (
                 "time,stroke\n0,0\n1,0\n1,0\n2,0\n",
-                "r.csv, line 4: time 1 s repeats the previous sample's time",
+                "r.csv, line 4 (\"1,0\"): time 1 s repeats the previous sample's time",
             ),
             (
                 "time,stroke\n0,0\n2,0\n1,0\n3,0\n",
-                "r.csv, line 4: time 1 s is before the previous sample's time",
+                "r.csv, line 4 (\"1,0\"): time 1 s is before the previous sample's time",
             ),
             (
                 "time,stroke\n0,0\n1,0\n2,0\n3,0\n4,0\n50,0\n",
-                "r.csv, line 7: a gap: the time step 46 s",
+                "r.csv, line 7 (\"50,0\"): a gap: the time step 46 s",
             ),
             (
                 "time,stroke\n0,0\n1,0\n2,0\n",
-                "r.csv: 3 samples are too few",
+                "r.csv, line 4 (\"2,0\"): 3 samples are too few",
+            ),
+            (
+                "time,stroke\n",
+                "r.csv, line 1 (\"time,stroke\"): 0 samples are too few",
+            ),
+            (
+                "\u{feff}time,stroke\n0,0\n1,0\n",
+                "r.csv, line 3 (\"1,0\"): 2 samples",
             ),
         ];
         for (text, want) in cases {

@@ -730,7 +730,7 @@ fn bad_records_name_the_line_and_write_nothing() {
         (
             "unsorted.csv",
             "time,stroke\n0,0\n2e-3,0\n1e-3,0\n3e-3,0\n",
-            "line 4: time 0.001 s is before",
+            "line 4 (\"1e-3,0\"): time 0.001 s is before",
         ),
         (
             "nan.csv",
@@ -740,7 +740,7 @@ fn bad_records_name_the_line_and_write_nothing() {
         (
             "gap.csv",
             "time,stroke\n0,0\n1e-3,0\n2e-3,0\n3e-3,0\n5e-2,0\n",
-            "line 6: a gap",
+            "line 6 (\"5e-2,0\"): a gap",
         ),
         (
             "columns.csv",

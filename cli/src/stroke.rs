@@ -328,6 +328,7 @@ pub fn closure_mismatch(rec: &RecordFile, velocity: &[f64]) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hydraulic_tensioner::stroke_record::Smoothing;
 
     fn parse_str(text: &str) -> Result<RecordFile> {
         parse(text, "r.csv", &UnitFlags::default())
@@ -439,6 +440,51 @@ mod tests {
             let e = err(text);
             assert!(e.contains(want), "{:?}: {}", text, e);
         }
+    }
+
+    #[test]
+    fn mangled_records_are_refused_or_read_never_a_panic() {
+        // Bytes of a good record replaced, dropped or doubled at random (a fixed generator):
+        // every outcome is a record or an error, and a record always builds its motion.
+        let base = "time[ms],stroke[mm]\n0,0\n0.1,0.01\n0.2,0.03\n0.3,0.02\n0.4,0.0\n0.5,-0.01\n";
+        let alphabet = b"0123456789.,-e \n#[]()msunaiINF";
+        let mut state: u64 = 7;
+        let mut next = |m: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize % m
+        };
+        let mut read = 0;
+        for _ in 0..3000 {
+            let mut bytes = base.as_bytes().to_vec();
+            for _ in 0..1 + next(4) {
+                let i = next(bytes.len());
+                match next(3) {
+                    0 => bytes[i] = alphabet[next(alphabet.len())],
+                    1 => {
+                        bytes.remove(i);
+                    }
+                    _ => bytes.insert(i, bytes[i]),
+                }
+            }
+            let text = String::from_utf8_lossy(&bytes);
+            if let Ok(r) = parse_str(&text) {
+                read += 1;
+                for periodic in [false, true] {
+                    let m = hydraulic_tensioner::stroke_record::StrokeRecord::new(
+                        &r.time,
+                        &r.stroke,
+                        r.velocity.as_deref(),
+                        Smoothing::default_for(stroke_record::median_step(&r.time)),
+                        periodic,
+                    )
+                    .unwrap();
+                    assert!(m.stroke_range().0.is_finite(), "{}", text);
+                }
+            }
+        }
+        assert!(read > 100, "only {} of the mangled records read", read);
     }
 
     #[test]

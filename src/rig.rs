@@ -1,5 +1,8 @@
 //! The test rig of the paper (Section 3): sinusoidal plunger excitation, run until the cycle
 //! repeats, then the loop and its metrics. No I/O here; the `tensioner` CLI prints and plots.
+//! A recorded stroke ([`crate::stroke_record`]) runs through the same cycle loop
+//! ([`run_record`]): its pieces drive the simulation one after the other, the record's length
+//! is the cycle.
 //!
 //! Periodic steady state: after each cycle the peak force, the peak and minimum pressure, the
 //! dissipated energy and the log-pressure state at the cycle start are compared with the

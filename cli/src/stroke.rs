@@ -272,7 +272,48 @@ pub fn parse(text: &str, label: &str, flags: &UnitFlags) -> Result<RecordFile> {
             let row = text.lines().nth(line - 1).unwrap_or("").trim();
             anyhow::anyhow!("{} (\"{}\"): {}", at(line), row, e.message)
         })?;
+    check_velocity(&rec, label, header_line)?;
     Ok(rec)
+}
+
+/// Refuses a velocity column that is not the stroke's rate: the least-squares factor between
+/// the column (mean of each interval's ends) and the stroke's differences must lie within
+/// 0.8 to 1.25, which a unit slip (mm/s read as m/s) or a sign convention the other way
+/// round is far outside of.
+pub fn check_velocity(rec: &RecordFile, label: &str, header_line: usize) -> Result<()> {
+    let v = match &rec.velocity {
+        Some(v) => v,
+        None => return Ok(()),
+    };
+    let (mut vd, mut dd) = (0.0, 0.0);
+    for i in 0..rec.time.len() - 1 {
+        let d = (rec.stroke[i + 1] - rec.stroke[i]) / (rec.time[i + 1] - rec.time[i]);
+        vd += 0.5 * (v[i] + v[i + 1]) * d;
+        dd += d * d;
+    }
+    if dd == 0.0 {
+        // A record at rest: any velocity column other than zero is wrong.
+        if v.iter().all(|&x| x == 0.0) {
+            return Ok(());
+        }
+        bail!(
+            "{}, line {}: the stroke does not move but the velocity column does",
+            label,
+            header_line
+        );
+    }
+    let factor = vd / dd;
+    if (0.8..=1.25).contains(&factor) {
+        return Ok(());
+    }
+    bail!(
+        "{}, line {}: the velocity column is {} times the stroke's rate of change (least squares \
+         over the record; 0.8 to 1.25 is accepted): check the units and that both count \
+         compression positive",
+        label,
+        header_line,
+        crate::format::sig(factor, 3)
+    )
 }
 
 /// Refuses the first sample whose stroke leaves no chamber ([`chamber::check_stroke`]).
@@ -366,7 +407,7 @@ mod tests {
         };
         let r = parse("time,stroke\n0,0\n1,10\n2,20\n3,10\n4,0\n", "r.csv", &flags).unwrap();
         assert!((r.stroke[2] - 2e-5).abs() < 1e-18 && (r.time[4] - 0.004).abs() < 1e-18);
-        let r = parse_str("t[s],s[m],v[mm/s]\n0,0,1\n1,0,1\n2,0,1\n3,0,1\n").unwrap();
+        let r = parse_str("t[s],s[m],v[mm/s]\n0,0,1\n1,0.001,1\n2,0.002,1\n3,0.003,1\n").unwrap();
         assert_eq!(r.velocity.unwrap()[0], 1e-3);
         // A flag that contradicts the header.
         let flags = UnitFlags {
@@ -485,6 +526,24 @@ mod tests {
             }
         }
         assert!(read > 100, "only {} of the mangled records read", read);
+    }
+
+    #[test]
+    fn a_velocity_column_in_the_wrong_unit_is_refused() {
+        let ok = "t[s],s[mm],v[mm/s]\n0,0,10\n0.001,0.01,10\n0.002,0.02,10\n0.003,0.03,10\n";
+        assert!(parse_str(ok).is_ok());
+        let e = err(&ok.replace("v[mm/s]", "v[m/s]"));
+        assert!(
+            e.contains("line 1: the velocity column is 1000 times"),
+            "{}",
+            e
+        );
+        let e = err(&ok.replace(",10\n", ",-10\n"));
+        assert!(
+            e.contains("line 1: the velocity column is -1.00 times"),
+            "{}",
+            e
+        );
     }
 
     #[test]

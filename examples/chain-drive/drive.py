@@ -196,6 +196,8 @@ class Geometry:
         ang = math.radians(drive.tensioner.axis_angle_deg)
         self.axis = rot(self.n_s, ang)
         self.arm_inertia = a.mass * a.length ** 2 / 12.0     # about the centre of mass
+        # about the pivot (Steiner): the arm's inertia the chain and the plunger turn
+        self.arm_inertia_pivot = self.arm_inertia + a.mass * float(np.sum((self.com0 - self.pivot) ** 2))
 
     def on_arm(self, p0, phi):
         return self.pivot + rot(np.asarray(p0) - self.pivot, phi)
@@ -277,6 +279,40 @@ class Geometry:
         """Plunger stroke (into the housing) of the arm's contact point at rotation phi, along
         the fixed plunger axis."""
         return -float(np.dot(self.on_arm(self.plunger0, phi) - self.plunger0, self.axis))
+
+    def stroke_lever(self, phi):
+        """d stroke / d phi (m per rad) = -m_plunger: the plunger's lever about the pivot, with
+        its sign (negative here: the arm turning inward, phi up, lets the plunger out)."""
+        q = self.on_arm(self.plunger0, phi) - self.pivot
+        return -float(q[0] * self.axis[1] - q[1] * self.axis[0])
+
+    def arm_angle(self, s, phi_ref):
+        """The arm rotation at which the plunger's stroke, measured from its position at
+        phi_ref, is s (Newton on `stroke`; the inverse of stroke(phi) - stroke(phi_ref))."""
+        target = self.stroke(phi_ref) + s
+        phi = phi_ref + s / self.stroke_lever(phi_ref)
+        for _ in range(20):
+            r = self.stroke(phi) - target
+            phi -= r / self.stroke_lever(phi)
+            if abs(r) < 1e-15:
+                break
+        return phi
+
+    def plunger_mass(self, phi):
+        """The arm's inertia about its pivot reduced to the plunger axis at rotation phi,
+        J_pivot / (d stroke / d phi)^2 (kg): what the plunger moves with (the drive's plunger
+        itself is massless, as in the displacement-driven couplings)."""
+        return self.arm_inertia_pivot / self.stroke_lever(phi) ** 2
+
+    def chain_to_plunger(self, phi):
+        """The slack span's pull reduced to the plunger axis, per unit shoe tension: the
+        generalised force along the stroke (into the housing positive) of the chain's moment
+        about the pivot, m_chain / (d stroke / d phi), and its derivative by phi (a central
+        difference of this geometry, 1e-6 rad)."""
+        def ratio(p):
+            return self.slack_levers(p)["m_chain"] / self.stroke_lever(p)
+        e = 1e-6
+        return ratio(phi), (ratio(phi + e) - ratio(phi - e)) / (2 * e)
 
 
 def eq21_plunger_force(f_slack, theta, lt, l):

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """One engine speed, one level of the drive: an independent job writing its own folder.
 
-    python drive_job.py --level fast --rpm 3000 --out DIR [--coupling stabilised|explicit]
+    python drive_job.py --level fast --rpm 3000 --out DIR [--coupling stabilised|explicit|force-driven]
         [--h 1e-5] [--settle-revs 4] [--revs 2] [--drive drive.json] [--fmu PATH]
 
 DIR gets inputs.json (the drive, the run's settings, the installed position), timeseries.csv
@@ -58,6 +58,8 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     # switches inside Newton): the FMU is then rolled back to the step's start
     link = TensionerLink(fmu, mode=coupling, start_values=drive.tensioner.start_values,
                          rollback=True)
+    if coupling == "force-driven" and level != "fast":
+        raise ValueError("the force-driven coupling is built for the fast drive only")
     period = 60.0 / rpm if rpm > 0 else 0.02
     if t_end is None:
         t_end = (settle_revs + revs) * period
@@ -96,6 +98,8 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         peak_tensioner_force_N=float(tab["tensioner_force"][m].max()),
         mean_tensioner_force_N=float(tab["tensioner_force"][m].mean()),
         stroke_range_mm=[float(tab["stroke"][m].min() * 1e3), float(tab["stroke"][m].max() * 1e3)],
+        mean_stroke_mm=float(tab["stroke"][m].mean() * 1e3),
+        stroke_amplitude_mm=float(0.5e3 * (tab["stroke"][m].max() - tab["stroke"][m].min())),
         peak_chamber_pressure_MPa=float(tab["chamber_p"][m].max() * 1e-6),
         peak_ball_lift_um=float(tab["ball_lift"][m].max() * 1e6),
         installed=dict(arm_angle_rad=eq["phi0"], preload_N=float(eq["T0"]),
@@ -126,10 +130,14 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         means="the slack span arrives on and leaves the shoe within its running face; outside, "
               "the fast drive's full-circle shoe carries the chain where the real face has ended")
     summary["in_model_range"] = summary["model_range"]["in_range"]
+    if "tensioner_force_max" in tab and np.isfinite(tab["tensioner_force_max"][m]).all():
+        # force-driven: plunger.FMax, the largest force at the FMU's own integrator steps
+        summary["peak_tensioner_force_max_N"] = float(tab["tensioner_force_max"][m].max())
+        summary["plunger_mass_kg"] = model.plunger_mass
     if level == "fast" and rpm > 0:
         summary["power_balance"] = results.power_balance(tab, drive, m)
     g = Geometry(drive)
-    Jarm = g.arm_inertia + drive.arm.mass * float(np.sum((g.com0 - g.pivot) ** 2))
+    Jarm = g.arm_inertia_pivot
     summary["eq21"] = results.eq21_check(tab, m, Jarm)
     summary["force_boundary"] = results.force_boundary(drive, eq, summary["peak_tensioner_force_N"],
                                                        summary["peak_slack_tension_N"])
@@ -164,7 +172,9 @@ def main(argv=None):
     ap.add_argument("--level", choices=["fast", "detailed"], default="fast")
     ap.add_argument("--rpm", type=float, default=3000.0)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--coupling", choices=["explicit", "stabilised"], default="stabilised")
+    ap.add_argument("--coupling", choices=["explicit", "stabilised", "force-driven"],
+                    default="stabilised", help="force-driven: the arm's inertia in the FMU "
+                    "(plunger.forceDriven), fast drive only")
     ap.add_argument("--h", type=float, default=1e-5, help="Exudyn (= communication) step, s")
     ap.add_argument("--settle-revs", type=float, default=4.0)
     ap.add_argument("--revs", type=float, default=2.0, help="crank revolutions recorded")

@@ -4,6 +4,12 @@ elongation comes from the sprockets' chordal feed (the polygon effect) and, for 
 span, from the path over the arm's shoe; the tensioner (the FMU) as a spring-damper-and-force
 along the plunger axis, updated once per step from the pre-step function.
 
+Force-driven (TensionerLink mode 'force-driven'): the arm's inertia about its pivot, reduced to
+the plunger axis (Geometry.plunger_mass), is the FMU's plunger.m; the FMU moves the plunger
+under the chain's force reduced to the plunger axis (with its slopes from the span model), and
+the arm's angle in Exudyn is prescribed from the FMU's stroke (a CoordinateConstraint on the
+arm's rotation whose offset the pre-step function sets; see docs/chain-drive.md).
+
 Chain mass enters as the centrifugal tension m v^2 of the free spans: a running chain presses on
 a curved shoe with (T - m v^2)/R per length, so the shoe carries 2 (T - m v^2) sin(wrap/2).
 """
@@ -17,7 +23,9 @@ import numpy as np
 import exudyn as exu
 from exudyn.itemInterface import (NodeRigidBody2D, ObjectRigidBody2D, MarkerBodyRigid,
                                   MarkerBodyPosition, ObjectGround, RevoluteJoint2D,
-                                  ObjectGenericODE2, ObjectConnectorSpringDamper)
+                                  ObjectGenericODE2, ObjectConnectorSpringDamper,
+                                  NodePointGround, MarkerNodeCoordinate,
+                                  ObjectConnectorCoordinate)
 
 from drive import (Drive, Geometry, chordal_feed, crank_angle, cam_torque, rot)
 from tensioner_link import TensionerLink
@@ -44,6 +52,13 @@ class FastDrive:
         self.m_per_m = ch.link_mass / ch.pitch
         self.record_every = record_every
         self.rows = []
+        # force-driven: the arm's (phi, dphi) are the FMU's (prescribed), not Exudyn's
+        self.force_driven = link.mode == "force-driven"
+        self._arm = None
+        if self.force_driven:
+            link.port.start_values.setdefault("plunger.m", g.plunger_mass(phi0))
+            self.plunger_mass = float(link.port.start_values["plunger.m"])
+            self._arm = self._arm_k = (phi0, 0.0)
         self._build()
 
     # ---------------------------------------------------------------- model
@@ -75,6 +90,14 @@ class FastDrive:
         mg = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground, localPosition=[*g.pivot, 0]))
         mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[*(g.pivot - g.com0), 0]))
         mbs.AddObject(RevoluteJoint2D(markerNumbers=[mg, mb]))
+        if self.force_driven:
+            # the arm's angle prescribed from the FMU's stroke: phi_arm - offset = 0, the
+            # offset set in the pre-step function once the FMU has stepped
+            ng = mbs.AddNode(NodePointGround(referenceCoordinates=[0, 0, 0]))
+            m0 = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ng, coordinate=0))
+            m1 = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=2))
+            self.arm_constraint = mbs.AddObject(ObjectConnectorCoordinate(
+                markerNumbers=[m0, m1], offset=phi0))
         # the tensioner: spring along the plunger axis to a far point on it (1 m beyond the arm)
         Q0 = g.on_arm(g.plunger0, phi0)
         self.Q_inst = Q0
@@ -108,7 +131,7 @@ class FastDrive:
         xc, dxc = chordal_feed(thc, d.crank.teeth, p)
         xa, dxa = chordal_feed(q[2], d.cam_a.teeth, p)
         xb, dxb = chordal_feed(q[5], d.cam_b.teeth, p)
-        phi, dphi = q[8], qt[8]
+        phi, dphi = (q[8], qt[8]) if self._arm is None else self._arm
         sp = g.slack_path(phi)
         S = sp["S"]
         pull = sp["t2"] - sp["t1"]                     # force on the shoe per unit tension
@@ -123,7 +146,7 @@ class FastDrive:
         v_chain = dxc * omc
         Tc = self.m_per_m * v_chain ** 2
         return dict(T=T, e=e, ed=ed, kk=kk, dxa=dxa, dxb=dxb, dxc=dxc, omc=omc, thc=thc,
-                    pull=pull, S=S, Tshoe=max(0.0, T[2] - Tc), Tc=Tc, dG=dG, phi=phi)
+                    pull=pull, S=S, Tshoe=max(0.0, T[2] - Tc), Tc=Tc, dG=dG, phi=phi, dphi=dphi)
 
     def cam_torques(self, q):
         if self.crank_still:
@@ -155,7 +178,9 @@ class FastDrive:
 
     def plunger_state(self):
         """Stroke (into the housing) and its rate of the arm's contact point along the fixed
-        plunger axis, measured from the installed position."""
+        plunger axis, measured from the installed position (force-driven: the FMU's own)."""
+        if self.force_driven:
+            return self.link.s, self.link.v
         g = self.g
         mq = self.mbs.GetObjectOutputBody(self.arm_body, exu.OutputVariableType.Position,
                                           localPosition=[*(g.plunger0 - g.com0), 0])
@@ -174,13 +199,46 @@ class FastDrive:
         return np.array(q), np.array(qt)
 
     # ---------------------------------------------------------------- coupling
+    def chain_force_on_plunger(self, t, q, qt):
+        """The host's force on the plunger (N, into the housing positive) for the force-driven
+        FMU: the shoe's moment about the pivot, T_shoe m_chain, reduced to the stroke by
+        d stroke / d phi; and its slopes from the span model: by the stroke (the slack span's
+        stiffness through dG/dphi, and the levers' change), by the stroke rate (the span
+        damper) and by time at a fixed stroke (crank and cam A feeding the span). Zero slopes
+        while the span is slack. Returns (f, df_ds, df_dv, rate)."""
+        r = self.spans(t, q, qt)
+        phi = r["phi"]
+        ratio, dratio = self.g.chain_to_plunger(phi)
+        lev = self.g.stroke_lever(phi)
+        f = r["Tshoe"] * ratio
+        if r["Tshoe"] <= 0.0:
+            return f, 0.0, 0.0, 0.0
+        k = r["kk"][2]
+        df_ds = (k * r["dG"] * ratio + r["Tshoe"] * dratio) / lev
+        df_dv = self.beta * k * r["dG"] / lev * ratio
+        rate = k * (r["dxa"] * qt[2] - r["dxc"] * r["omc"]) * ratio
+        return f, df_ds, df_dv, rate
+
     def _prestep(self, mbs, t_end):
         t = self.t_done                 # the step is [t_done, t_end] (repeated smaller when
         h = t_end - t                   # Newton fails at a span going slack)
+        if self.force_driven:
+            self._arm = self._arm_k     # (a repeated step starts from the arm at t again)
+        if self.force_driven:
+            self.link.roll_back()       # a repeated step: the FMU back at t
         s, v = self.plunger_state()
         if self.nstep % self.record_every == 0 and t > self.t_rec:
             self._record(t, s, v)          # the state at t, the FMU's force at t
             self.t_rec = t
+        if self.force_driven:
+            q, qt = self.all_q()
+            self.f_ext = self.chain_force_on_plunger(t, q, qt)
+            s1, v1 = self.link.force_step(t, h, *self.f_ext)
+            phi1 = self.g.arm_angle(s1, self.eq["phi0"])
+            self._arm = (phi1, v1 / self.g.stroke_lever(phi1))
+            mbs.SetObjectParameter(self.arm_constraint, "offset", phi1)
+            self.nstep += 1
+            return True
         k, s_ref, F_off = self.link.begin_step(t, h, s, v)
         mbs.SetObjectParameter(self.spring, "stiffness", k)
         mbs.SetObjectParameter(self.spring, "referenceLength", self.D + s_ref)
@@ -191,6 +249,7 @@ class FastDrive:
     def _poststep(self, mbs, t_end):
         s, v = self.plunger_state()
         self.link.end_step(s, v)
+        self._arm_k = self._arm
         self.t_done = t_end
         return True
 
@@ -202,12 +261,13 @@ class FastDrive:
         p, xb = self.link.outputs()
         tauA, tauB = self.cam_torques(q)
         lev = self.g.slack_levers(r["phi"])
-        self.rows.append([t, r["thc"], r["omc"], q[2], qt[2], q[5], qt[5], r["phi"], qt[8],
+        self.rows.append([t, r["thc"], r["omc"], q[2], qt[2], q[5], qt[5], r["phi"], r["dphi"],
                           r["T"][0], r["T"][1], r["T"][2], r["Tshoe"], r["Tc"], F, s, v, p, xb,
                           tauA, tauB, (r["T"][0] - r["T"][2]) * r["dxc"],
                           r["dxc"] * r["omc"], lev["m_chain"], lev["m_plunger"],
                           lev["theta"], lev["Lt"], lev["L"], *r["e"], *r["ed"],
-                          *r["kk"], r["dG"] * qt[8]])
+                          *r["kk"], r["dG"] * r["dphi"], self.link.F_max,
+                          r["Tshoe"] * lev["m_chain"] / -lev["m_plunger"]])
 
     COLUMNS = ["t", "crank_angle", "crank_speed", "camA_angle", "camA_speed", "camB_angle",
                "camB_speed", "arm_angle", "arm_speed", "tight_tension", "top_tension",
@@ -215,7 +275,8 @@ class FastDrive:
                "stroke", "stroke_rate", "chamber_p", "ball_lift", "camA_torque", "camB_torque",
                "crank_torque", "chain_speed", "m_chain", "m_plunger", "theta", "Lt", "L",
                "e_tight", "e_top", "e_slack", "ed_tight", "ed_top", "ed_slack",
-               "k_tight", "k_top", "k_slack", "dG_dt"]
+               "k_tight", "k_top", "k_slack", "dG_dt", "tensioner_force_max",
+               "chain_force_on_plunger"]
 
     def run(self, t_end, h, progress=None):
         self.h = h

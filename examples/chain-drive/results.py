@@ -55,7 +55,7 @@ def power_balance(tab, drive: Drive, mask):
     # the shoe carries T - m v^2 (not T): the centrifugal share does work -Tc dG/dt that the
     # span's elastic bookkeeping counts but the arm does not see
     W_centri = -integrate((tab["slack_tension"] - tab["shoe_tension"])[mask] * tab["dG_dt"][mask], t)
-    Jarm = g.arm_inertia + drive.arm.mass * float(np.sum((g.com0 - g.pivot) ** 2))
+    Jarm = g.arm_inertia_pivot
     KE = (0.5 * drive.cam_a.inertia * tab["camA_speed"] ** 2
           + 0.5 * drive.cam_b.inertia * tab["camB_speed"] ** 2
           + 0.5 * Jarm * tab["arm_speed"] ** 2)[mask]

@@ -12,6 +12,12 @@ stabilised  save the FMU state; predictor step with (s_k, v_k) and the FMU's int
             post-step function the FMU step is redone from the saved state with the step's
             consistent mean velocity (s_{k+1} - s_k)/h, so the FMU's stroke at t+h is the
             arm's.
+force-driven
+            the plunger's mass inside the FMU (plunger.forceDriven, plunger.m = the arm's
+            inertia reduced to the plunger axis): `force_step` hands the FMU the chain's force
+            on the plunger at the step's start with its slopes and rate
+            (coupling.FmuPort.step_force), one FMU step, and the host then prescribes the
+            arm's angle from the FMU's stroke (fast.FastDrive). No Exudyn spring.
 """
 from __future__ import annotations
 
@@ -20,6 +26,7 @@ import coupling
 JACOBIAN_SWITCH = "stepJacobian.enabled"
 STOP_FRACTION = 0.8        # the plunger's bottom stop, as a fraction of the chamber's empty stroke
 STOP_STIFFNESS = 1.0e7     # N/m
+MODES = ("explicit", "stabilised", "force-driven")
 
 
 class TensionerLink:
@@ -29,10 +36,21 @@ class TensionerLink:
         (Exudyn's adaptive step after a failed Newton) starts from the same FMU state."""
         self.rollback = rollback
         self.repeated = 0
-        if mode not in ("explicit", "stabilised"):
-            raise ValueError(f"coupling must be explicit or stabilised, not {mode!r}")
+        if mode not in MODES:
+            raise ValueError(f"coupling must be one of {', '.join(MODES)}, not {mode!r}")
         self.port = coupling.FmuPort(fmu_path, start_values=start_values, tolerance=tolerance)
         self.mode = mode
+        if mode == "force-driven":
+            if not self.port.has_force_driven():
+                raise ValueError(f"{self.port.fmu_path} has no force-driven mode "
+                                 f"(plunger.forceDriven, plunger.FExt)")
+            # the FMU refuses the step Jacobian together with the force-driven mode;
+            # plunger.m is set by the host before start (fast.FastDrive: the arm reduced)
+            self.port.start_values.setdefault("plunger.forceDriven", True)
+            self.port.start_values[JACOBIAN_SWITCH] = False
+        # the FMU's plunger state (force-driven: its own; the host's otherwise) and its
+        # largest force within the last step (force-driven only)
+        self.s, self.v, self.F_max = 0.0, 0.0, float("nan")
         # The FMU's step-Jacobian outputs read 0 unless the Boolean parameter
         # stepJacobian.enabled is set before fmi2ExitInitializationMode (it about doubles a
         # step's cost, so the FMU has it off by default): on for the stabilised coupling, which
@@ -43,7 +61,7 @@ class TensionerLink:
             self.port.start_values.setdefault(JACOBIAN_SWITCH, mode == "stabilised")
         self.jacobian = "fmu" if (self.port.has_jacobian()
                                   and self.port.start_values.get(JACOBIAN_SWITCH, True)) else "fd"
-        self.name = mode if mode == "explicit" or self.jacobian == "fmu" else "stabilised-fd"
+        self.name = mode if mode != "stabilised" or self.jacobian == "fmu" else "stabilised-fd"
         self.F = float("nan")
         self._state = None
         self.clamped = 0
@@ -81,6 +99,7 @@ class TensionerLink:
     def start(self, t0, s0, v0):
         self.port.start(t0, s0, v0)
         self.F = self.port.get("plunger.F")[0]
+        self.s, self.v = s0, v0
 
     def rest_force(self):
         return self.port.get("plunger.F")[0]
@@ -105,13 +124,52 @@ class TensionerLink:
             k += self.stop_stiffness
         return k, s_ref, F_off
 
-    def _begin_fmu(self, t, h, s, v):
+    def roll_back(self):
+        """The host repeats a step (adaptive step size after a failed Newton): back to the
+        FMU's state at the step's start (a no-op when the last step was ended)."""
         if self._state is not None:
-            # the host repeats a step (adaptive step size after a failed Newton): roll back
             self.port.restore(self._state)
             self.port.free(self._state)
             self._state = None
             self.repeated += 1
+            if self.mode == "force-driven":
+                self.s, self.v, self.F, self.F_max = self._sv
+
+    def force_step(self, t, h, f, df_ds, df_dv, rate):
+        """Force-driven step [t, t+h] from the FMU's own state (s, v): the host's force on the
+        plunger f (N, into the housing positive), its slopes df_ds (N/m), df_dv (N s/m) and its
+        rate (N/s) at the step's start; the plunger's bottom stop is added to it as in
+        `begin_step`. Returns the FMU's (stroke, velocity) at t+h; F and F_max are kept.
+        When the FMU fails the step it is redone from the saved state as 10 sub-steps, each
+        with the force description carried to its start."""
+        self.roll_back()
+        self._sv = (self.s, self.v, self.F, self.F_max)
+        s_k, v_k = self.s, self.v
+        if self.rollback:
+            self._state = self.port.save()
+        s_stop = self.stop_stroke
+        if s_k + max(v_k, 0.0) * h > s_stop:     # on the stop or reaching it within the step
+            self.stop_steps += 1
+            self.max_stop_depth = max(self.max_stop_depth, s_k - s_stop)
+            f -= self.stop_stiffness * (s_k - s_stop)
+            df_ds -= self.stop_stiffness
+        try:
+            out = self.port.step_force(t, h, f, df_ds, df_dv, rate)
+        except coupling.FmuStepError:
+            if self._state is None:
+                raise
+            self.substepped += 1
+            self.port.restore(self._state)
+            n, s_i, v_i = 10, s_k, v_k
+            for i in range(n):
+                f_i = f + rate * i * h / n + df_ds * (s_i - s_k) + df_dv * (v_i - v_k)
+                out = self.port.step_force(t + i * h / n, h / n, f_i, df_ds, df_dv, rate)
+                s_i, v_i = out[0], out[1]
+        self.s, self.v, self.F, self.F_max = out[0], out[1], out[2], out[3]
+        return self.s, self.v
+
+    def _begin_fmu(self, t, h, s, v):
+        self.roll_back()
         self._t, self._h, self._s = t, h, s
         if self.rollback or self.mode == "stabilised":
             self._state = self.port.save()
@@ -138,7 +196,7 @@ class TensionerLink:
         s_next = min(s_next, self.stop_stroke)
         if self._state is None:
             return
-        if self.mode == "explicit":
+        if self.mode != "stabilised":
             self.port.free(self._state)
             self._state = None
             return

@@ -8,6 +8,10 @@
 #                                         the fast drive at 3000 rpm
 #   examples/chain-drive/run.sh           the long run: fast drive 1000-6000 rpm (parallel
 #                                         jobs, progress bar), detailed drive at two speeds
+#   ... --coupling explicit|stabilised|force-driven
+#                                         the fast drive's coupling (default stabilised; the
+#                                         detailed drive stays stabilised: force-driven is
+#                                         built for the fast drive only)
 #
 # Prints the folder it wrote (it holds summary.json). env: HYDRAULIC_TENSIONER_FMU (default
 # target/fmu/HydraulicTensioner.fmu, built with cargo when missing), CHAIN_DRIVE_OUT (the
@@ -16,7 +20,16 @@ set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
 mode=long
-[[ ${1:-} == --short ]] && mode=short
+coupling=stabilised
+while [[ $# -gt 0 ]]; do
+    case $1 in
+        --short) mode=short ;;
+        --coupling) coupling=${2:?--coupling needs explicit, stabilised or force-driven}; shift ;;
+        --coupling=*) coupling=${1#--coupling=} ;;
+        *) echo "chain-drive: unknown argument $1 (--short, --coupling C)" >&2; exit 2 ;;
+    esac
+    shift
+done
 
 export HYDRAULIC_TENSIONER_FMU=${HYDRAULIC_TENSIONER_FMU:-$ROOT/target/fmu/HydraulicTensioner.fmu}
 if [[ ! -f $HYDRAULIC_TENSIONER_FMU ]]; then
@@ -34,7 +47,8 @@ cd "$HERE"
 if [[ $mode == short ]]; then
     # the drive's physics and the coupling tests (tests/test_coupling.py)
     "$PY" -m pytest -q -p no:cacheprovider tests/test_drive.py tests/test_coupling.py >&2
-    "$PY" drive_job.py --level fast --rpm 3000 --settle-revs 2 --revs 1 --out "$OUT" >/dev/null
+    "$PY" drive_job.py --level fast --rpm 3000 --settle-revs 2 --revs 1 --coupling "$coupling" \
+        --out "$OUT" >/dev/null
     "$PY" bench.py --short --out "$OUT/bench.json" >&2
 else
     # fast drive 1000-6000 rpm, detailed drive at two speeds (1 settling + 1 recorded
@@ -42,7 +56,7 @@ else
     DRPM=${CHAIN_DRIVE_DETAILED_RPM:-3000,4000}
     echo "chain-drive: fast drive 1000-6000 rpm ($JOBS jobs in parallel)" >&2
     "$PY" sweep.py --out "$OUT/fast-sweep" --rpm 1000,2000,3000,4000,5000,6000 --jobs "$JOBS" \
-        --progress >/dev/null
+        --progress --coupling "$coupling" >/dev/null
     echo "chain-drive: detailed drive at $DRPM rpm" >&2
     # a detailed job whose solve fails keeps what it recorded (status 3): the run goes on and
     # ends with that status

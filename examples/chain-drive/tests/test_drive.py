@@ -1,6 +1,6 @@
 """Physics of the chain-drive example (run by run.sh --short): the static preload equilibrium,
-the chain speed, the power balance over a cycle, convergence as the step halves, and a few
-milliseconds of the detailed drive.
+the chain speed, the power balance over a cycle, convergence as the step halves, a few
+milliseconds of the detailed drive, and the fast drive with the tensioner force-driven.
 
 The FMU: $HYDRAULIC_TENSIONER_FMU, else target/fmu/HydraulicTensioner.fmu.
 """
@@ -138,3 +138,119 @@ def test_stabilised_coupling_uses_the_fmu_jacobian():
         assert C > 0.0
     finally:
         link.terminate()
+
+
+# ------------------------------------------------------------------------------------------
+# The fast drive with the tensioner force-driven (plunger.forceDriven: the arm's inertia in the
+# FMU, the arm's angle prescribed from the FMU's stroke): the reduction of the arm and the chain
+# to the plunger axis, the installed position held at rest, agreement with the stabilised
+# coupling at the same small step, and stability at a step the stabilised coupling cannot take.
+# docs/chain-drive.md, "Force-driven".
+
+
+@pytest.fixture(scope="module")
+def force_driven_fmu():
+    port = coupling.FmuPort(None)
+    try:
+        if not port.has_force_driven():
+            pytest.skip(f"{port.fmu_path} has no force-driven mode (plunger.forceDriven)")
+    finally:
+        port.terminate()
+
+
+def fast_model(rpm, crank_still=False):
+    from fast import FastDrive
+    from tensioner_link import TensionerLink
+    d = Drive()
+    d.loads.rpm = rpm
+    eq = drive_job.installed(d, None)
+    link = TensionerLink(None, mode="force-driven", rollback=True)
+    return FastDrive(d, eq, link, crank_still=crank_still), eq
+
+
+def test_reduction_to_the_plunger_axis(force_driven_fmu):
+    """plunger.m is the arm's inertia about its pivot over the plunger's lever squared; the
+    chain's force on the plunger at the installed position is the FMU's rest force (with the
+    crank still), and its slopes by stroke and stroke rate are those of the host's own force
+    law (central differences of chain_force_on_plunger, the arm moved along the stroke)."""
+    model, eq = fast_model(0.0, crank_still=True)
+    g = Geometry(Drive())
+    l = g.stroke_lever(eq["phi0"])
+    assert abs(abs(l) - eq["levers"]["L"]) < 1e-12      # the plunger's lever, 110 mm
+    assert model.plunger_mass == pytest.approx(g.arm_inertia_pivot / l ** 2, rel=1e-12)
+    assert 0.05 < model.plunger_mass < 0.15                # 0.0946 kg
+    q, qt = model.all_q()
+    f, df_ds, df_dv, rate = model.chain_force_on_plunger(0.0, q, qt)
+    assert f == pytest.approx(eq["f_rest"], rel=1e-9)
+    assert rate == 0.0
+
+    # the 3000 rpm drive at its start (the spans moving): slopes against differences
+    model, eq = fast_model(3000.0)
+    q, qt = model.all_q()
+    phi0 = eq["phi0"]
+
+    def f_at(s, v):
+        phi = g.arm_angle(s, phi0)
+        model._arm = (phi, v / g.stroke_lever(phi))
+        return model.chain_force_on_plunger(0.0, q, qt)
+
+    f0, df_ds, df_dv, _ = f_at(0.0, 0.0)
+    assert f0 > 0.0 and df_ds < 0.0            # the taut span pulls in, less as it shortens
+    ds, dv = 1e-7, 1e-3
+    fd_s = (f_at(ds, 0.0)[0] - f_at(-ds, 0.0)[0]) / (2 * ds)
+    fd_v = (f_at(0.0, dv)[0] - f_at(0.0, -dv)[0]) / (2 * dv)
+    assert df_ds == pytest.approx(fd_s, rel=1e-4)          # about -4.5e5 N/m
+    assert df_dv == pytest.approx(fd_v, rel=1e-4)
+    model.link.terminate()
+
+
+def test_force_driven_holds_the_installed_position(force_driven_fmu):
+    """Crank held still, no cam torques, 20 ms at 1e-5 s: the plunger stays within 20 um of
+    its installed position (the stabilised coupling's tolerance: the chamber leaks and the
+    check valve cycles at rest), the tensions within 10 % of the preload, and Exudyn's arm
+    follows the FMU's stroke through the geometry (the constraint holds)."""
+    s, tab, m = drive_job.run_job("fast", 0.0, None, "force-driven", 1e-5, t_end=0.02,
+                                  crank_still=True, quiet=True)
+    assert s["solver_error"] is None
+    assert np.max(np.abs(tab["stroke"])) < 2e-5
+    T0 = s["installed"]["preload_N"]
+    for span in ("tight", "top", "slack"):
+        T = tab[span + "_tension"]
+        assert np.all(np.abs(T - T0) < 0.1 * T0), span
+    assert tab["chain_force_on_plunger"][0] == pytest.approx(s["installed"]["tensioner_rest_force_N"],
+                                                             rel=1e-9)
+    g = Geometry(Drive())
+    phi = np.array([g.arm_angle(x, s["installed"]["arm_angle_rad"]) for x in tab["stroke"][-50:]])
+    assert np.max(np.abs(phi - tab["arm_angle"][-50:])) < 1e-9
+
+
+@pytest.fixture(scope="module")
+def one_revolution(force_driven_fmu):
+    """3000 rpm, 20 ms (one crank revolution) at 1e-5 s, both couplings; window 10-20 ms."""
+    return {c: drive_job.run_job("fast", 3000.0, None, c, 1e-5, t_end=0.02, quiet=True)
+            for c in ("stabilised", "force-driven")}
+
+
+def test_force_driven_agrees_with_stabilised(one_revolution):
+    """Same drive, same 1e-5 s step: peak slack tension within 1 %, peak tensioner force within
+    2 %, mean stroke and stroke amplitude within 3 % (measured 0.01 %, 0.3 %, 1.0 %, 1.3 %);
+    plunger.FMax never below the step-end force; the power balance closes within 1e-4 of the
+    crank's absolute work (measured 2e-7)."""
+    ref, fd = one_revolution["stabilised"][0], one_revolution["force-driven"][0]
+    assert fd["coupling"] == "force-driven" and fd["solver_error"] is None
+    for key, tol in (("peak_slack_tension_N", 0.01), ("peak_tensioner_force_N", 0.02),
+                     ("mean_stroke_mm", 0.03), ("stroke_amplitude_mm", 0.03)):
+        assert fd[key] == pytest.approx(ref[key], rel=tol), key
+    tab = one_revolution["force-driven"][1]
+    assert np.all(tab["tensioner_force_max"][1:] >= tab["tensioner_force"][1:] - 1e-9)
+    assert abs(fd["power_balance"]["relative_residual"]) < 1e-4
+
+
+def test_force_driven_stable_at_1e3(force_driven_fmu):
+    """At 1e-3 s (the stabilised coupling diverges from 5e-4 s in this drive) the force-driven
+    drive stays bounded over two revolutions: no FMU or solver error, the chain below its
+    breaking load, the plunger within the model's range."""
+    s, tab, m = drive_job.run_job("fast", 3000.0, None, "force-driven", 1e-3, 1.0, 1.0, quiet=True)
+    assert s["solver_error"] is None
+    assert s["peak_chain_tension_N"] < Drive().chain.breaking_load
+    assert s["in_model_range"]

@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""The fast drive's couplings against the step: the stabilised coupling at a small step as the
+reference, then each coupling at each step, one job at a time (one process).
+
+    python drive_coupling_study.py --out DIR [--rpm 3000] [--ref-h 1e-6]
+        [--couplings stabilised,force-driven] [--steps 1e-6,1e-5,5e-5,1e-4,2e-4,5e-4,1e-3]
+        [--settle-revs 4] [--revs 2]
+
+Per run: peak slack-span tension, peak tensioner force (step-end plunger.F; force-driven also
+the peak of plunger.FMax), mean and amplitude (half the range) of the stroke over the recorded
+revolutions, wall seconds per simulated second and the FMU's share, and the errors against the
+reference in %. A run counts as unstable when its solve or the FMU fails or a peak chain
+tension passes the chain's breaking load. Writes DIR/study.csv, DIR/study.json, DIR/study.md.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import drive_job  # noqa: E402
+from drive import Drive  # noqa: E402
+
+QUANTITIES = (("peak_slack_tension_N", "peak slack N"), ("peak_tensioner_force_N", "peak F N"),
+              ("peak_tensioner_force_max_N", "peak FMax N"), ("mean_stroke_mm", "mean stroke mm"),
+              ("stroke_amplitude_mm", "stroke amplitude mm"))
+
+
+def run(coupling, h, rpm, settle_revs, revs):
+    t0 = time.perf_counter()
+    row = dict(coupling=coupling, h_s=h)
+    try:
+        s, _, _ = drive_job.run_job("fast", rpm, None, coupling, h, settle_revs, revs, Drive(),
+                                    None, quiet=True)
+    except Exception as exc:          # an FMU error the link could not take past
+        row.update(status="unstable", error=f"{type(exc).__name__}: {str(exc)[:300]}",
+                   job_wall_s=time.perf_counter() - t0)
+        return row
+    for key, _ in QUANTITIES:
+        row[key] = s.get(key)
+    row.update(peak_chain_tension_N=s["peak_chain_tension_N"],
+               wall_per_simulated_s=s["real_time_factor"], fmu_time_share=s["fmu_time_share"],
+               fmu_steps=s["fmu_steps"], repeated_steps=s["repeated_steps"],
+               substepped_fmu_steps=s["substepped_fmu_steps"],
+               steps_on_stop=s["plunger_stop"]["steps_on_stop"], in_model_range=s["in_model_range"],
+               power_balance_residual=s["power_balance"]["relative_residual"],
+               plunger_mass_kg=s.get("plunger_mass_kg"), solver_error=s["solver_error"],
+               job_wall_s=time.perf_counter() - t0)
+    broken = s["peak_chain_tension_N"] > Drive().chain.breaking_load
+    row["status"] = "unstable" if (s["solver_error"] or broken) else "stable"
+    if broken:
+        row["error"] = f"peak chain tension {s['peak_chain_tension_N']:.0f} N > breaking load"
+    return row
+
+
+def errors(row, ref):
+    """% against the reference; FMax against the reference's step-end peak (its step is small)."""
+    if row["status"] != "stable":
+        return
+    for key, _ in QUANTITIES:
+        r = ref["peak_tensioner_force_N"] if key == "peak_tensioner_force_max_N" else ref[key]
+        if row.get(key) is not None:
+            row["err_" + key] = 100.0 * (row[key] - r) / abs(r)
+
+
+def markdown(rows, ref, rpm):
+    head = ("| coupling | h s | " + " | ".join(lbl for _, lbl in QUANTITIES)
+            + " | wall s / sim s | FMU share | status |")
+    out = [f"Reference: stabilised, h = {ref['h_s']:g} s, {rpm:g} rpm. Values, in brackets % "
+           "against the reference (FMax against its step-end peak).", "", head,
+           "|" + "---|" * (head.count("|") - 1)]
+    for r in [ref] + rows:
+        if r["status"] != "stable":
+            out.append(f"| {r['coupling']} | {r['h_s']:g} | " + " | ".join("" for _ in QUANTITIES)
+                       + f" | | | **unstable**: {r.get('error', '')[:80]} |")
+            continue
+        cells = []
+        for key, _ in QUANTITIES:
+            v = r.get(key)
+            if v is None:
+                cells.append("")
+                continue
+            fmt = "{:.1f}" if key.endswith("_N") else "{:.4f}"
+            e = r.get("err_" + key)
+            cells.append(fmt.format(v) + ("" if e is None or r is ref else f" ({e:+.1f})"))
+        out.append(f"| {r['coupling']} | {r['h_s']:g} | " + " | ".join(cells)
+                   + f" | {r['wall_per_simulated_s']:.1f} | {100 * r['fmu_time_share']:.1f} % | "
+                   + ("stable" if r["in_model_range"] else "stable, out of model range") + " |")
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--rpm", type=float, default=3000.0)
+    ap.add_argument("--ref-h", type=float, default=1e-6)
+    ap.add_argument("--couplings", default="stabilised,force-driven")
+    ap.add_argument("--steps", default="1e-6,1e-5,5e-5,1e-4,2e-4,5e-4,1e-3")
+    ap.add_argument("--settle-revs", type=float, default=4.0)
+    ap.add_argument("--revs", type=float, default=2.0)
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    ref = run("stabilised", a.ref_h, a.rpm, a.settle_revs, a.revs)
+    print(f"reference stabilised {a.ref_h:g} s: {ref['status']} ({ref['job_wall_s']:.0f} s)",
+          file=sys.stderr, flush=True)
+    if ref["status"] != "stable":
+        raise SystemExit(f"the reference failed: {ref.get('error')}")
+    rows = []
+    for c in a.couplings.split(","):
+        for h in (float(x) for x in a.steps.split(",")):
+            if c == "stabilised" and h == a.ref_h:
+                continue
+            r = run(c, h, a.rpm, a.settle_revs, a.revs)
+            errors(r, ref)
+            rows.append(r)
+            print(f"{c} {h:g} s: {r['status']} ({r['job_wall_s']:.1f} s)", file=sys.stderr, flush=True)
+    keys = sorted({k for r in [ref] + rows for k in r})
+    with open(os.path.join(a.out, "study.csv"), "w") as f:
+        f.write(",".join(keys) + "\n")
+        for r in [ref] + rows:
+            f.write(",".join("" if r.get(k) is None else str(r[k]).replace(",", ";") for k in keys) + "\n")
+    with open(os.path.join(a.out, "study.json"), "w") as f:
+        json.dump(dict(rpm=a.rpm, settle_revs=a.settle_revs, revs=a.revs, reference=ref, runs=rows,
+                       fmu=os.environ.get("HYDRAULIC_TENSIONER_FMU")), f, indent=1)
+    md = markdown(rows, ref, a.rpm)
+    with open(os.path.join(a.out, "study.md"), "w") as f:
+        f.write(md)
+    print(md)
+    print(a.out)
+
+
+if __name__ == "__main__":
+    main()

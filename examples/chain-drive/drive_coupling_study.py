@@ -3,8 +3,11 @@
 reference, then each coupling at each step, one job at a time (one process).
 
     python drive_coupling_study.py --out DIR [--rpm 3000] [--ref-h 1e-6]
-        [--couplings stabilised,force-driven] [--steps 1e-6,1e-5,5e-5,1e-4,2e-4,5e-4,1e-3]
+        [--couplings stabilised,force-driven,force-driven:4] [--steps 1e-6,1e-5,5e-5,1e-4,2e-4,5e-4,1e-3]
         [--settle-revs 4] [--revs 2]
+
+force-driven:N is the force-driven coupling with N FMU steps per Exudyn step (the chain's force
+on the plunger evaluated anew before each: FastDrive's substeps).
 
 Per run: peak slack-span tension, peak tensioner force (step-end plunger.F; force-driven also
 the peak of plunger.FMax), mean and amplitude (half the range) of the stroke over the recorded
@@ -31,12 +34,13 @@ QUANTITIES = (("peak_slack_tension_N", "peak slack N"), ("peak_tensioner_force_N
               ("stroke_amplitude_mm", "stroke amplitude mm"))
 
 
-def run(coupling, h, rpm, settle_revs, revs):
+def run(spec, h, rpm, settle_revs, revs):
     t0 = time.perf_counter()
-    row = dict(coupling=coupling, h_s=h)
+    row = dict(coupling=spec, h_s=h)
+    coupling, _, n = spec.partition(":")
     try:
         s, _, _ = drive_job.run_job("fast", rpm, None, coupling, h, settle_revs, revs, Drive(),
-                                    None, quiet=True)
+                                    None, quiet=True, substeps=int(n or 1))
     except Exception as exc:          # an FMU error the link could not take past
         row.update(status="unstable", error=f"{type(exc).__name__}: {str(exc)[:300]}",
                    job_wall_s=time.perf_counter() - t0)

@@ -2,6 +2,7 @@
 """One engine speed, one level of the drive: an independent job writing its own folder.
 
     python drive_job.py --level fast --rpm 3000 --out DIR [--coupling stabilised|explicit|force-driven]
+        [--substeps N (force-driven)]
         [--h 1e-5] [--settle-revs 4] [--revs 2] [--drive drive.json] [--fmu PATH]
 
 DIR gets inputs.json (the drive, the run's settings, the installed position), timeseries.csv
@@ -49,7 +50,7 @@ def installed(drive, fmu):
 
 def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, settle_revs=4.0,
             revs=2.0, drive=None, fmu=None, t_end=None, crank_still=False, quiet=False,
-            progress=False):
+            progress=False, substeps=1):
     from tensioner_link import TensionerLink
     drive = drive or Drive()
     drive.loads.rpm = rpm
@@ -60,13 +61,15 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
                          rollback=True)
     if coupling == "force-driven" and level != "fast":
         raise ValueError("the force-driven coupling is built for the fast drive only")
+    if substeps != 1 and coupling != "force-driven":
+        raise ValueError("substeps: force-driven coupling only")
     period = 60.0 / rpm if rpm > 0 else 0.02
     if t_end is None:
         t_end = (settle_revs + revs) * period
     t_wall0 = time.perf_counter()
     if level == "fast":
         from fast import FastDrive
-        model = FastDrive(drive, eq, link, crank_still=crank_still)
+        model = FastDrive(drive, eq, link, crank_still=crank_still, substeps=substeps)
     else:
         from detailed import DetailedDrive
         model = DetailedDrive(drive, eq, link)
@@ -89,6 +92,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     m = mask
     summary = dict(
         level=level, rpm=rpm, coupling=link.name, h_s=h, t_end_s=t_end, window=window,
+        fmu_substeps=substeps,
         peak_slack_tension_N=float(tab["slack_tension"][m].max()),
         peak_tight_tension_N=float(tab["tight_tension"][m].max()),
         peak_top_tension_N=float(tab["top_tension"][m].max()),
@@ -151,6 +155,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     if out:
         os.makedirs(out, exist_ok=True)
         inputs = dict(drive=drive.to_dict(), level=level, rpm=rpm, coupling=coupling, h=h,
+                      substeps=substeps,
                       settle_revs=settle_revs, revs=revs, t_end=t_end, fmu=link.port.fmu_path,
                       installed=summary["installed"])
         with open(os.path.join(out, "inputs.json"), "w") as f:
@@ -176,6 +181,8 @@ def main(argv=None):
                     default="stabilised", help="force-driven: the arm's inertia in the FMU "
                     "(plunger.forceDriven), fast drive only")
     ap.add_argument("--h", type=float, default=1e-5, help="Exudyn (= communication) step, s")
+    ap.add_argument("--substeps", type=int, default=1,
+                    help="force-driven: FMU steps per Exudyn step, the chain's force anew before each")
     ap.add_argument("--settle-revs", type=float, default=4.0)
     ap.add_argument("--revs", type=float, default=2.0, help="crank revolutions recorded")
     ap.add_argument("--t-end", type=float, default=None, help="simulated time (overrides revs)")
@@ -184,7 +191,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     drive = Drive.from_json(a.drive) if a.drive else Drive()
     s, _, _ = run_job(a.level, a.rpm, a.out, a.coupling, a.h, a.settle_revs, a.revs, drive, a.fmu,
-                      a.t_end)
+                      a.t_end, substeps=a.substeps)
     print(json.dumps({k: s[k] for k in ("peak_slack_tension_N", "peak_tensioner_force_N",
                                          "real_time_factor", "fmu_time_share")}), file=sys.stderr)
     if s.get("solver_error"):     # outputs written (what was recorded); the status says it failed

@@ -36,8 +36,11 @@ class FastDrive:
     TensionerLink (the FMU port and its coupling); run with run(t_end, h)."""
 
     def __init__(self, drive: Drive, eq: dict, link: TensionerLink, record_every: int = 1,
-                 crank_still: bool = False):
-        """crank_still: the crank held at 0 and no cam torques (the static check)."""
+                 crank_still: bool = False, substeps: int = 1):
+        """crank_still: the crank held at 0 and no cam torques (the static check). substeps:
+        force-driven, FMU steps per Exudyn step, the chain's force on the plunger evaluated
+        anew before each (the cams moved on with their speeds at the step's start)."""
+        self.substeps = substeps
         self.d, self.eq, self.link = drive, eq, link
         self.g = g = Geometry(drive)
         self.crank_still = crank_still
@@ -232,8 +235,16 @@ class FastDrive:
             self.t_rec = t
         if self.force_driven:
             q, qt = self.all_q()
-            self.f_ext = self.chain_force_on_plunger(t, q, qt)
-            s1, v1 = self.link.force_step(t, h, *self.f_ext)
+            phi0 = self.eq["phi0"]
+
+            def force(tau, s_i, v_i):
+                # the chain's force at t + tau: cams moved on with their speeds at t (they
+                # are Exudyn's, solved after the FMU's step), the arm at the FMU's (s_i, v_i)
+                if tau > 0.0:
+                    phi = self.g.arm_angle(s_i, phi0)
+                    self._arm = (phi, v_i / self.g.stroke_lever(phi))
+                return self.chain_force_on_plunger(t + tau, q + tau * qt, qt)
+            s1, v1 = self.link.force_step(t, h, force, self.substeps)
             phi1 = self.g.arm_angle(s1, self.eq["phi0"])
             self._arm = (phi1, v1 / self.g.stroke_lever(phi1))
             mbs.SetObjectParameter(self.arm_constraint, "offset", phi1)

@@ -135,38 +135,44 @@ class TensionerLink:
             if self.mode == "force-driven":
                 self.s, self.v, self.F, self.F_max = self._sv
 
-    def force_step(self, t, h, f, df_ds, df_dv, rate):
-        """Force-driven step [t, t+h] from the FMU's own state (s, v): the host's force on the
-        plunger f (N, into the housing positive), its slopes df_ds (N/m), df_dv (N s/m) and its
-        rate (N/s) at the step's start; the plunger's bottom stop is added to it as in
-        `begin_step`. Returns the FMU's (stroke, velocity) at t+h; F and F_max are kept.
-        When the FMU fails the step it is redone from the saved state as 10 sub-steps, each
-        with the force description carried to its start."""
+    def force_step(self, t, h, force, substeps=1):
+        """Force-driven step [t, t+h] from the FMU's own state (s, v) as `substeps` FMU steps:
+        before each, force(tau, s, v) -> (f, df_ds, df_dv, rate) gives the host's force on the
+        plunger at t + tau for the FMU's state there (N, into the housing positive), its slopes
+        (N/m, N s/m) and its rate (N/s); the plunger's bottom stop is added to it as in
+        `begin_step`. Returns the FMU's (stroke, velocity) at t+h; F (at t+h) and F_max (the
+        largest within the step) are kept. When the FMU fails a step, the whole step is redone
+        from the saved state with 10 times the sub-steps."""
         self.roll_back()
         self._sv = (self.s, self.v, self.F, self.F_max)
-        s_k, v_k = self.s, self.v
         if self.rollback:
             self._state = self.port.save()
-        s_stop = self.stop_stroke
-        if s_k + max(v_k, 0.0) * h > s_stop:     # on the stop or reaching it within the step
-            self.stop_steps += 1
-            self.max_stop_depth = max(self.max_stop_depth, s_k - s_stop)
-            f -= self.stop_stiffness * (s_k - s_stop)
-            df_ds -= self.stop_stiffness
         try:
-            out = self.port.step_force(t, h, f, df_ds, df_dv, rate)
+            out = self._force_substeps(t, h, force, substeps)
         except coupling.FmuStepError:
             if self._state is None:
                 raise
             self.substepped += 1
             self.port.restore(self._state)
-            n, s_i, v_i = 10, s_k, v_k
-            for i in range(n):
-                f_i = f + rate * i * h / n + df_ds * (s_i - s_k) + df_dv * (v_i - v_k)
-                out = self.port.step_force(t + i * h / n, h / n, f_i, df_ds, df_dv, rate)
-                s_i, v_i = out[0], out[1]
-        self.s, self.v, self.F, self.F_max = out[0], out[1], out[2], out[3]
+            self.s, self.v = self._sv[:2]
+            out = self._force_substeps(t, h, force, 10 * substeps)
+        self.s, self.v, self.F = out[0], out[1], out[2]
         return self.s, self.v
+
+    def _force_substeps(self, t, h, force, n):
+        s_stop, hn = self.stop_stroke, h / n
+        s_i, v_i, F_max = self.s, self.v, -float("inf")
+        for i in range(n):
+            f, df_ds, df_dv, rate = force(i * hn, s_i, v_i)
+            if s_i + max(v_i, 0.0) * hn > s_stop:     # on the stop or reaching it
+                self.stop_steps += 1
+                self.max_stop_depth = max(self.max_stop_depth, s_i - s_stop)
+                f -= self.stop_stiffness * (s_i - s_stop)
+                df_ds -= self.stop_stiffness
+            out = self.port.step_force(t + i * hn, hn, f, df_ds, df_dv, rate)
+            s_i, v_i, F_max = out[0], out[1], max(F_max, out[3])
+        self.F_max = F_max
+        return out
 
     def _begin_fmu(self, t, h, s, v):
         self.roll_back()

@@ -18,6 +18,7 @@ tension passes the chain's breaking load. Writes DIR/study.csv, DIR/study.json, 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import os
 import sys
@@ -72,6 +73,15 @@ def errors(row, ref):
             row["err_" + key] = 100.0 * (row[key] - r) / abs(r)
 
 
+def write_csv(path, rows):
+    keys = sorted({k for r in rows for k in r})
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
+        for r in rows:
+            w.writerow(["" if r.get(k) is None else " ".join(str(r[k]).split()) for k in keys])
+
+
 def markdown(rows, ref, rpm):
     head = ("| coupling | h s | " + " | ".join(lbl for _, lbl in QUANTITIES)
             + " | wall s / sim s | FMU share | status |")
@@ -123,11 +133,7 @@ def main(argv=None):
             errors(r, ref)
             rows.append(r)
             print(f"{c} {h:g} s: {r['status']} ({r['job_wall_s']:.1f} s)", file=sys.stderr, flush=True)
-    keys = sorted({k for r in [ref] + rows for k in r})
-    with open(os.path.join(a.out, "study.csv"), "w") as f:
-        f.write(",".join(keys) + "\n")
-        for r in [ref] + rows:
-            f.write(",".join("" if r.get(k) is None else str(r[k]).replace(",", ";") for k in keys) + "\n")
+    write_csv(os.path.join(a.out, "study.csv"), [ref] + rows)
     with open(os.path.join(a.out, "study.json"), "w") as f:
         json.dump(dict(rpm=a.rpm, settle_revs=a.settle_revs, revs=a.revs, reference=ref, runs=rows,
                        fmu=os.environ.get("HYDRAULIC_TENSIONER_FMU")), f, indent=1)

@@ -11,8 +11,9 @@ on the plunger evaluated anew before each: FastDrive's substeps).
 
 Per run: peak slack-span tension, peak tensioner force (step-end plunger.F; force-driven also
 the peak of plunger.FMax), mean and amplitude (half the range) of the stroke over the recorded
-revolutions, wall seconds per simulated second and the FMU's share, and the errors against the
-reference in %. A run counts as unstable when its solve or the FMU fails or a peak chain
+revolutions, wall and CPU seconds per simulated second (the Exudyn solve with the FMU; CPU
+time depends less on what else runs) and the FMU's share of the wall time, and the errors
+against the reference in %. A run counts as unstable when its solve or the FMU fails or a peak chain
 tension passes the chain's breaking load. Writes DIR/study.csv, DIR/study.json, DIR/study.md.
 """
 from __future__ import annotations
@@ -50,6 +51,7 @@ def run(spec, h, rpm, settle_revs, revs):
         row[key] = s.get(key)
     row.update(peak_chain_tension_N=s["peak_chain_tension_N"],
                wall_per_simulated_s=s["real_time_factor"], fmu_time_share=s["fmu_time_share"],
+               cpu_per_simulated_s=s["cpu_s_per_simulated_s"],
                fmu_steps=s["fmu_steps"], repeated_steps=s["repeated_steps"],
                substepped_fmu_steps=s["substepped_fmu_steps"],
                steps_on_stop=s["plunger_stop"]["steps_on_stop"], in_model_range=s["in_model_range"],
@@ -84,14 +86,14 @@ def write_csv(path, rows):
 
 def markdown(rows, ref, rpm):
     head = ("| coupling | h s | " + " | ".join(lbl for _, lbl in QUANTITIES)
-            + " | wall s / sim s | FMU share | status |")
+            + " | wall s / sim s | CPU s / sim s | FMU share | status |")
     out = [f"Reference: stabilised, h = {ref['h_s']:g} s, {rpm:g} rpm. Values, in brackets % "
            "against the reference (FMax against its step-end peak).", "", head,
            "|" + "---|" * (head.count("|") - 1)]
     for r in [ref] + rows:
         if r["status"] != "stable":
             out.append(f"| {r['coupling']} | {r['h_s']:g} | " + " | ".join("" for _ in QUANTITIES)
-                       + f" | | | **unstable**: {r.get('error', '')[:80]} |")
+                       + f" | | | | **unstable**: {r.get('error', '')[:80]} |")
             continue
         cells = []
         for key, _ in QUANTITIES:
@@ -103,7 +105,8 @@ def markdown(rows, ref, rpm):
             e = r.get("err_" + key)
             cells.append(fmt.format(v) + ("" if e is None or r is ref else f" ({e:+.1f})"))
         out.append(f"| {r['coupling']} | {r['h_s']:g} | " + " | ".join(cells)
-                   + f" | {r['wall_per_simulated_s']:.1f} | {100 * r['fmu_time_share']:.1f} % | "
+                   + f" | {r['wall_per_simulated_s']:.1f} | {r['cpu_per_simulated_s']:.1f} | "
+                   + f"{100 * r['fmu_time_share']:.1f} % | "
                    + ("stable" if r["in_model_range"] else "stable, out of model range") + " |")
     return "\n".join(out) + "\n"
 

@@ -113,6 +113,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         real_time_factor=wall / t_end,
         real_time_factor_means="wall-clock seconds of the Exudyn solve (with the FMU) per simulated second",
         wall_s=wall, build_s=build_s, steps=int(round(t_end / h)),
+        cpu_s_per_simulated_s=(model.cpu / t_end) if hasattr(model, "cpu") else None,
         fmu_seconds=link.port.fmu_seconds, fmu_steps=link.port.steps,
         fmu_time_share=link.port.fmu_seconds / wall,
         repeated_steps=link.repeated, clamped_jacobians=link.clamped,

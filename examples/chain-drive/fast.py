@@ -62,6 +62,11 @@ class FastDrive:
             link.port.start_values.setdefault("plunger.m", g.plunger_mass(phi0))
             self.plunger_mass = float(link.port.start_values["plunger.m"])
             self._arm = self._arm_k = (phi0, 0.0)
+            # d(m_chain / l)/dphi, the levers' change, tabulated over the model's range and a
+            # margin (pure geometry: three slack paths per point, once, not per step)
+            lo, hi = g.arm_range()          # (no inner limit within 0.2 rad: -0.2)
+            grid = np.linspace(max(lo, -0.06) - 0.01, hi + 0.01, 241)
+            self._dratio = (grid, np.array([g.chain_to_plunger(p)[1] for p in grid]))
         self._build()
 
     # ---------------------------------------------------------------- model
@@ -211,8 +216,10 @@ class FastDrive:
         while the span is slack. Returns (f, df_ds, df_dv, rate)."""
         r = self.spans(t, q, qt)
         phi = r["phi"]
-        ratio, dratio = self.g.chain_to_plunger(phi)
         lev = self.g.stroke_lever(phi)
+        arm = r["S"] - self.g.pivot
+        ratio = (arm[0] * r["pull"][1] - arm[1] * r["pull"][0]) / lev   # m_chain / l
+        dratio = float(np.interp(phi, *self._dratio))
         f = r["Tshoe"] * ratio
         if r["Tshoe"] <= 0.0:
             return f, 0.0, 0.0, 0.0
@@ -311,9 +318,10 @@ class FastDrive:
         ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
         if progress:
             self._progress = progress
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         exu.SolveDynamic(self.mbs, ss, storeSolver=False)
         self.wall = time.perf_counter() - t0
+        self.cpu = time.process_time() - c0     # the process's CPU time: less load-dependent
         s, v = self.plunger_state()
         self._record(n * h, s, v)
         return np.array(self.rows)

@@ -233,7 +233,7 @@ def one_revolution(force_driven_fmu):
 
 def test_force_driven_agrees_with_stabilised(one_revolution):
     """Same drive, same 1e-5 s step: peak slack tension within 1 %, peak tensioner force within
-    2 %, mean stroke and stroke amplitude within 3 % (measured 0.01 %, 0.3 %, 1.0 %, 1.3 %);
+    2 %, mean stroke and stroke amplitude within 3 % (measured 0.01 %, 0.3 %, 0.9 %, 1.3 %);
     plunger.FMax never below the step-end force; the power balance closes within 1e-4 of the
     crank's absolute work (measured 2e-7)."""
     ref, fd = one_revolution["stabilised"][0], one_revolution["force-driven"][0]

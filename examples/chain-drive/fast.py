@@ -232,10 +232,9 @@ class FastDrive:
     def _prestep(self, mbs, t_end):
         t = self.t_done                 # the step is [t_done, t_end] (repeated smaller when
         h = t_end - t                   # Newton fails at a span going slack)
-        if self.force_driven:
-            self._arm = self._arm_k     # (a repeated step starts from the arm at t again)
-        if self.force_driven:
-            self.link.roll_back()       # a repeated step: the FMU back at t
+        if self.force_driven:           # a repeated step starts again from the arm and the
+            self._arm = self._arm_k     # FMU at t
+            self.link.roll_back()
         s, v = self.plunger_state()
         if self.nstep % self.record_every == 0 and t > self.t_rec:
             self._record(t, s, v)          # the state at t, the FMU's force at t

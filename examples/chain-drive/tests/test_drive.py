@@ -254,3 +254,27 @@ def test_force_driven_stable_at_1e3(force_driven_fmu):
     assert s["solver_error"] is None
     assert s["peak_chain_tension_N"] < Drive().chain.breaking_load
     assert s["in_model_range"]
+
+
+def test_force_driven_repeated_step_is_rolled_back(force_driven_fmu):
+    """A step Exudyn repeats (adaptive step after a failed Newton) starts again from the
+    FMU's state at its start: the redone step gives bit-identical stroke, velocity, force and
+    FMax, and the link's (s, v, F) are back at the step's start in between."""
+    from tensioner_link import TensionerLink
+    link = TensionerLink(None, mode="force-driven", rollback=True,
+                         start_values={"plunger.m": 0.0946})
+    try:
+        link.start(0.0, 0.0, 0.0)
+        law = lambda tau, s, v: (400.0 - 3.7e5 * s, -3.7e5, 0.0, 2e4)
+        for i in range(30):                       # the chain pushes the plunger in
+            link.force_step(i * 1e-4, 1e-4, law)
+            link.end_step(link.s, link.v)
+        start = (link.s, link.v, link.F)
+        first = link.force_step(3e-3, 1e-4, law) + (link.F, link.F_max)
+        link.roll_back()
+        assert (link.s, link.v, link.F) == start and link.repeated == 1
+        again = link.force_step(3e-3, 1e-4, law) + (link.F, link.F_max)
+        assert again == first
+        assert first[0] > start[0] > 0.0           # still moving in
+    finally:
+        link.terminate()

@@ -15,6 +15,9 @@ revolutions, wall and CPU seconds per simulated second (the Exudyn solve with th
 time depends less on what else runs) and the FMU's share of the wall time, and the errors
 against the reference in %. A run counts as unstable when its solve or the FMU fails or a peak chain
 tension passes the chain's breaking load. Writes DIR/study.csv, DIR/study.json, DIR/study.md.
+
+    python drive_coupling_study.py --out DIR --figure stabilised@1e-4,force-driven@1e-4
+        the last recorded revolution of the reference and those cases: DIR/study.png
 """
 from __future__ import annotations
 
@@ -111,6 +114,42 @@ def markdown(rows, ref, rpm):
     return "\n".join(out) + "\n"
 
 
+def figure(path, rpm, ref_h, cases, settle_revs, revs):
+    """The last recorded revolution: slack-span tension, tensioner force and stroke over the
+    crank angle for the reference and each case (a coupling spec and a step)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    for k, (spec, h) in enumerate([("stabilised", ref_h)] + cases):
+        coupling, _, n = spec.partition(":")
+        _, tab, m = drive_job.run_job("fast", rpm, None, coupling, h, settle_revs, revs, Drive(),
+                                      None, quiet=True, substeps=int(n or 1))
+        last = m & (tab["crank_angle"] >= 2 * np.pi * (settle_revs + revs - 1))
+        deg = np.degrees(tab["crank_angle"][last]) % 360.0
+        style = dict(color="k", lw=1.6) if k == 0 else dict(lw=0.9)
+        label = f"{spec}, {h:g} s" + (" (reference)" if k == 0 else "")
+        ax[0].plot(deg, tab["slack_tension"][last], label=label, **style)
+        line, = ax[1].plot(deg, tab["tensioner_force"][last], label=label + ", plunger.F", **style)
+        if np.isfinite(tab["tensioner_force_max"][last]).all() and k > 0:
+            ax[1].plot(deg, tab["tensioner_force_max"][last], ls=":", color=line.get_color(),
+                       lw=0.9, label=label + ", plunger.FMax")
+        ax[2].plot(deg, 1e3 * tab["stroke"][last], label=label, **style)
+    ax[0].set_ylabel("slack-span tension [N]")
+    ax[1].set_ylabel("tensioner force [N]")
+    ax[2].set_ylabel("stroke [mm]")
+    ax[2].set_xlabel("crank angle [deg], last recorded revolution")
+    ax[0].set_title(f"fast drive, {rpm:g} rpm: couplings against the step")
+    for a in ax:
+        a.grid(alpha=0.3)
+    ax[0].legend(fontsize=7, loc="upper right")
+    ax[1].legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
@@ -120,8 +159,16 @@ def main(argv=None):
     ap.add_argument("--steps", default="1e-6,1e-5,5e-5,1e-4,2e-4,5e-4,1e-3")
     ap.add_argument("--settle-revs", type=float, default=4.0)
     ap.add_argument("--revs", type=float, default=2.0)
+    ap.add_argument("--figure", metavar="CASES",
+                    help="instead of the study: plot the last revolution of the reference and "
+                         "CASES (spec@h,..., e.g. stabilised@1e-4,force-driven@1e-4) to DIR/study.png")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
+    if a.figure:
+        cases = [(c.split("@")[0], float(c.split("@")[1])) for c in a.figure.split(",")]
+        figure(os.path.join(a.out, "study.png"), a.rpm, a.ref_h, cases, a.settle_revs, a.revs)
+        print(os.path.join(a.out, "study.png"))
+        return
     ref = run("stabilised", a.ref_h, a.rpm, a.settle_revs, a.revs)
     print(f"reference stabilised {a.ref_h:g} s: {ref['status']} ({ref['job_wall_s']:.0f} s)",
           file=sys.stderr, flush=True)

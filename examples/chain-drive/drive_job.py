@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """One engine speed, one level of the drive: an independent job writing its own folder.
 
-    python drive_job.py --level fast --rpm 3000 --out DIR [--coupling stabilised|explicit]
+    python drive_job.py --level fast --rpm 3000 --out DIR [--coupling stabilised|explicit|force-driven]
+        [--substeps N (force-driven)]
         [--h 1e-5] [--settle-revs 4] [--revs 2] [--drive drive.json] [--fmu PATH]
 
 DIR gets inputs.json (the drive, the run's settings, the installed position), timeseries.csv
@@ -49,7 +50,7 @@ def installed(drive, fmu):
 
 def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, settle_revs=4.0,
             revs=2.0, drive=None, fmu=None, t_end=None, crank_still=False, quiet=False,
-            progress=False):
+            progress=False, substeps=1):
     from tensioner_link import TensionerLink
     drive = drive or Drive()
     drive.loads.rpm = rpm
@@ -58,13 +59,17 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     # switches inside Newton): the FMU is then rolled back to the step's start
     link = TensionerLink(fmu, mode=coupling, start_values=drive.tensioner.start_values,
                          rollback=True)
+    if coupling == "force-driven" and level != "fast":
+        raise ValueError("the force-driven coupling is built for the fast drive only")
+    if substeps != 1 and coupling != "force-driven":
+        raise ValueError("substeps: force-driven coupling only")
     period = 60.0 / rpm if rpm > 0 else 0.02
     if t_end is None:
         t_end = (settle_revs + revs) * period
     t_wall0 = time.perf_counter()
     if level == "fast":
         from fast import FastDrive
-        model = FastDrive(drive, eq, link, crank_still=crank_still)
+        model = FastDrive(drive, eq, link, crank_still=crank_still, substeps=substeps)
     else:
         from detailed import DetailedDrive
         model = DetailedDrive(drive, eq, link)
@@ -87,6 +92,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     m = mask
     summary = dict(
         level=level, rpm=rpm, coupling=link.name, h_s=h, t_end_s=t_end, window=window,
+        fmu_substeps=substeps,
         peak_slack_tension_N=float(tab["slack_tension"][m].max()),
         peak_tight_tension_N=float(tab["tight_tension"][m].max()),
         peak_top_tension_N=float(tab["top_tension"][m].max()),
@@ -96,6 +102,8 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         peak_tensioner_force_N=float(tab["tensioner_force"][m].max()),
         mean_tensioner_force_N=float(tab["tensioner_force"][m].mean()),
         stroke_range_mm=[float(tab["stroke"][m].min() * 1e3), float(tab["stroke"][m].max() * 1e3)],
+        mean_stroke_mm=float(tab["stroke"][m].mean() * 1e3),
+        stroke_amplitude_mm=float(0.5e3 * (tab["stroke"][m].max() - tab["stroke"][m].min())),
         peak_chamber_pressure_MPa=float(tab["chamber_p"][m].max() * 1e-6),
         peak_ball_lift_um=float(tab["ball_lift"][m].max() * 1e6),
         installed=dict(arm_angle_rad=eq["phi0"], preload_N=float(eq["T0"]),
@@ -105,6 +113,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         real_time_factor=wall / t_end,
         real_time_factor_means="wall-clock seconds of the Exudyn solve (with the FMU) per simulated second",
         wall_s=wall, build_s=build_s, steps=int(round(t_end / h)),
+        cpu_s_per_simulated_s=(model.cpu / t_end) if hasattr(model, "cpu") else None,
         fmu_seconds=link.port.fmu_seconds, fmu_steps=link.port.steps,
         fmu_time_share=link.port.fmu_seconds / wall,
         repeated_steps=link.repeated, clamped_jacobians=link.clamped,
@@ -126,10 +135,14 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
         means="the slack span arrives on and leaves the shoe within its running face; outside, "
               "the fast drive's full-circle shoe carries the chain where the real face has ended")
     summary["in_model_range"] = summary["model_range"]["in_range"]
+    if "tensioner_force_max" in tab and np.isfinite(tab["tensioner_force_max"][m]).all():
+        # force-driven: plunger.FMax, the largest force at the FMU's own integrator steps
+        summary["peak_tensioner_force_max_N"] = float(tab["tensioner_force_max"][m].max())
+        summary["plunger_mass_kg"] = model.plunger_mass
     if level == "fast" and rpm > 0:
         summary["power_balance"] = results.power_balance(tab, drive, m)
     g = Geometry(drive)
-    Jarm = g.arm_inertia + drive.arm.mass * float(np.sum((g.com0 - g.pivot) ** 2))
+    Jarm = g.arm_inertia_pivot
     summary["eq21"] = results.eq21_check(tab, m, Jarm)
     summary["force_boundary"] = results.force_boundary(drive, eq, summary["peak_tensioner_force_N"],
                                                        summary["peak_slack_tension_N"])
@@ -143,6 +156,7 @@ def run_job(level="fast", rpm=3000.0, out=None, coupling="stabilised", h=1e-5, s
     if out:
         os.makedirs(out, exist_ok=True)
         inputs = dict(drive=drive.to_dict(), level=level, rpm=rpm, coupling=coupling, h=h,
+                      substeps=substeps,
                       settle_revs=settle_revs, revs=revs, t_end=t_end, fmu=link.port.fmu_path,
                       installed=summary["installed"])
         with open(os.path.join(out, "inputs.json"), "w") as f:
@@ -164,8 +178,12 @@ def main(argv=None):
     ap.add_argument("--level", choices=["fast", "detailed"], default="fast")
     ap.add_argument("--rpm", type=float, default=3000.0)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--coupling", choices=["explicit", "stabilised"], default="stabilised")
+    ap.add_argument("--coupling", choices=["explicit", "stabilised", "force-driven"],
+                    default="stabilised", help="force-driven: the arm's inertia in the FMU "
+                    "(plunger.forceDriven), fast drive only")
     ap.add_argument("--h", type=float, default=1e-5, help="Exudyn (= communication) step, s")
+    ap.add_argument("--substeps", type=int, default=1,
+                    help="force-driven: FMU steps per Exudyn step, the chain's force anew before each")
     ap.add_argument("--settle-revs", type=float, default=4.0)
     ap.add_argument("--revs", type=float, default=2.0, help="crank revolutions recorded")
     ap.add_argument("--t-end", type=float, default=None, help="simulated time (overrides revs)")
@@ -174,7 +192,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     drive = Drive.from_json(a.drive) if a.drive else Drive()
     s, _, _ = run_job(a.level, a.rpm, a.out, a.coupling, a.h, a.settle_revs, a.revs, drive, a.fmu,
-                      a.t_end)
+                      a.t_end, substeps=a.substeps)
     print(json.dumps({k: s[k] for k in ("peak_slack_tension_N", "peak_tensioner_force_N",
                                          "real_time_factor", "fmu_time_share")}), file=sys.stderr)
     if s.get("solver_error"):     # outputs written (what was recorded); the status says it failed

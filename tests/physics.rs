@@ -462,3 +462,165 @@ fn the_rig_stops_at_its_step_budget_and_reports_each_cycle() {
     .unwrap();
     assert!(r.periodic && count == r.cycles);
 }
+
+/// A small seeded generator (splitmix64) for the states of the bit-identity test: the same
+/// states on every run and every machine, without a dependency.
+struct Seeded(u64);
+
+impl Seeded {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Log-uniform in `[lo, hi)`.
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.uniform(lo.ln(), hi.ln()).exp()
+    }
+
+    /// Uniform in `0..n`.
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+}
+
+/// `a` and `b` equal bit for bit, component by component.
+fn assert_bits<const N: usize>(a: &SVector<f64, N>, b: &SVector<f64, N>, what: &str) {
+    for i in 0..N {
+        assert!(
+            a[i].to_bits() == b[i].to_bits(),
+            "{}: component {}: rhs {:e} vs rhs_and_jacobian {:e}",
+            what,
+            i,
+            a[i],
+            b[i]
+        );
+    }
+}
+
+/// The parameter sets of the bit-identity test: every switch of the right-hand side (release
+/// of dissolved air, relief valve, squeeze film, reverse flow) on and off.
+fn switched_parameter_sets() -> Vec<Params> {
+    let mut sets = Vec::new();
+    for &solubility in &[0.0, 0.09] {
+        for &relief in &[0.0, 1.0] {
+            for &squeeze in &[0.0, 1.0] {
+                for &reverse in &[0.0, 1.0] {
+                    sets.push(Params {
+                        oil_air_solubility: solubility,
+                        oil_air_content: 0.003,
+                        // Saturated at 0.3 MPa: the sampled pressures fall below and above it.
+                        oil_air_saturation_pressure: 3.0e5,
+                        relief_enabled: relief,
+                        relief_p_crack: 5.0e6,
+                        cv_squeeze_film: squeeze,
+                        cv_reverse_flow: reverse,
+                        ..Params::default()
+                    });
+                }
+            }
+        }
+    }
+    sets
+}
+
+/// A random hydraulic state `[ln(p / P_REF), x, w, r]` across the pressure range (1 kPa to
+/// 30 MPa), lifts from slightly below the seat to the stop, both directions of the ball, and
+/// free air below and above the supply's.
+fn random_hydraulic_state(rng: &mut Seeded, x_max: f64) -> SVector<f64, 4> {
+    let p = rng.log_uniform(1e3, 3e7);
+    let x = match rng.below(3) {
+        0 => rng.uniform(-0.05, 1.0) * x_max,
+        1 => rng.log_uniform(1e-9, 1e-5),
+        _ => x_max,
+    };
+    let w = match rng.below(3) {
+        0 => rng.uniform(-1.0, 1.0),
+        1 => 0.0,
+        _ => rng.uniform(-1e-3, 1e-3),
+    };
+    let r = match rng.below(3) {
+        0 => rng.uniform(0.0, 0.03),
+        // The supply's free air: no excess to release or absorb.
+        1 => 0.003,
+        _ => rng.log_uniform(1e-6, 1e-3),
+    };
+    SVector::<f64, 4>::new((p / 1e5f64).ln(), x, w, r)
+}
+
+/// The right-hand side without the Jacobian (the integrator's stages) and the one that comes
+/// with it (the step's start) are the same numbers, bit for bit: over seeded random states in
+/// every ball mode, with and without released air (pressures below and above saturation),
+/// relief valve, squeeze film and reverse flow, for the displacement-driven tensioner under
+/// both excitations and for the force-driven one.
+#[test]
+fn rhs_is_bit_identical_with_and_without_the_jacobian() {
+    use hydraulic_tensioner::model::plunger_motion::{ForceDriven, HostForce};
+    let mut rng = Seeded(0x5eed_0010);
+    let modes = [BallMode::Seated, BallMode::Free, BallMode::AtStop];
+    let mut releasing = 0;
+    for p in switched_parameter_sets() {
+        for _ in 0..400 {
+            let temperature = rng.uniform(300.0, 400.0);
+            let coef = Coefficients::new(&p, temperature);
+            let excitation = if rng.below(2) == 0 {
+                Excitation::Sine {
+                    amplitude: rng.uniform(0.0, 0.3e-3),
+                    omega: 2.0 * PI * rng.uniform(10.0, 500.0),
+                }
+            } else {
+                Excitation::Polynomial {
+                    t0: 0.0,
+                    s0: rng.uniform(-0.3e-3, 0.3e-3),
+                    v0: rng.uniform(-0.2, 0.2),
+                    a0: rng.uniform(-100.0, 100.0),
+                }
+            };
+            let sys = Tensioner {
+                coef,
+                excitation,
+                supply_p: rng.uniform(1e5, 1e6),
+                mode: modes[rng.below(3) as usize],
+            };
+            let y = random_hydraulic_state(&mut rng, p.cv_x_max);
+            if coef.release.is_some() {
+                releasing += 1;
+            }
+            let t = rng.uniform(0.0, 2e-3);
+            let what = format!("{:?} at y = {:?}, t = {}", sys.mode, y, t);
+            let (with_jacobian, _, _) = sys.rhs_and_jacobian(t, &y);
+            assert_bits(&sys.rhs(t, &y), &with_jacobian, &what);
+            assert_bits(&sys.rhs_and_integrand(t, &y).0, &with_jacobian, &what);
+
+            let s = rng.uniform(-0.3e-3, 0.3e-3);
+            let v = rng.uniform(-0.3, 0.3);
+            let driven = ForceDriven {
+                tensioner: sys,
+                mass: rng.log_uniform(0.01, 1.0),
+                host: HostForce {
+                    t0: 0.0,
+                    s0: s,
+                    v0: v,
+                    f0: rng.uniform(0.0, 2000.0),
+                    df_dt: rng.uniform(-1e5, 1e5),
+                    df_ds: rng.uniform(-1e6, 0.0),
+                    df_dv: rng.uniform(-50.0, 0.0),
+                },
+            };
+            let mut yd = driven.initial_state(s, v);
+            yd.fixed_rows_mut::<4>(0).copy_from(&y);
+            let (with_jacobian, _, _) = driven.rhs_and_jacobian(t, &yd);
+            assert_bits(&driven.rhs(t, &yd), &with_jacobian, &what);
+            assert_bits(&driven.rhs_and_integrand(t, &yd).0, &with_jacobian, &what);
+        }
+    }
+    assert!(releasing > 0, "some states release air");
+}

@@ -669,7 +669,14 @@ impl Tensioner {
             .mixture
             .stiffness_of(f.p, (1.0 - a.r) * a.vo1, a.r * a.va1, a.e_oil);
         let g = a.va1 / (a.vm * (1.0 - r));
-        let s_flow = q * inv_volume + a.rate.rate * g;
+        // The released air's term rounded as `rhs_in_motion` rounds it: the two right-hand
+        // sides must agree bit for bit (`rate * g` differed from it in the last digit).
+        let released = if a.rate.rate != 0.0 {
+            a.rate.rate * a.va1 / (a.vm * (1.0 - r))
+        } else {
+            0.0
+        };
+        let s_flow = q * inv_volume + released;
         let dq_dz = f.p * (f.d_check_valve_dp - c.g_leak - f.d_relief_dp);
         let inflow = f.check_valve.max(0.0);
         let open = if f.check_valve > 0.0 { 1.0 } else { 0.0 };

@@ -137,6 +137,18 @@ impl ForceDriven {
         (self.host.at(t, y[S], y[V]) - force) / self.mass
     }
 
+    /// The right-hand side at `(t, y)` from the hydraulics' `f4` at chamber pressure `p`: the
+    /// plunger's rows added in one place for both [`OdeSystem::rhs`] and
+    /// [`OdeSystem::rhs_and_jacobian`], which must agree bit for bit.
+    #[inline(always)]
+    fn with_motion(&self, t: f64, y: &State, f4: &tensioner::State, p: f64) -> State {
+        let mut rhs = State::zeros();
+        rhs.fixed_rows_mut::<N_HYDRAULIC>(0).copy_from(f4);
+        rhs[S] = y[V];
+        rhs[V] = self.acceleration(t, y, p);
+        rhs
+    }
+
     /// `f`, `df/dy`, `df/dt` and the chamber pressure.
     fn rhs_jacobian(&self, t: f64, y: &State) -> (State, SMatrix<f64, N, N>, State, f64) {
         let c = &self.tensioner.coef;
@@ -145,17 +157,14 @@ impl ForceDriven {
             self.tensioner
                 .rhs_jacobian_in_motion::<true>(&motion(y), Some(0.0), &hydraulic(y));
         let p = P_REF * y[Z].exp();
-        let mut rhs = State::zeros();
+        let rhs = self.with_motion(t, y, &f4, p);
         let mut jac = SMatrix::<f64, N, N>::zeros();
-        rhs.fixed_rows_mut::<N_HYDRAULIC>(0).copy_from(&f4);
         jac.fixed_view_mut::<N_HYDRAULIC, N_HYDRAULIC>(0, 0)
             .copy_from(&jac4);
         jac.fixed_view_mut::<N_HYDRAULIC, 1>(0, S)
             .copy_from(&inputs.fu.column(0));
         jac.fixed_view_mut::<N_HYDRAULIC, 1>(0, V)
             .copy_from(&inputs.fu.column(1));
-        rhs[S] = y[V];
-        rhs[V] = self.acceleration(t, y, p);
         jac[(S, V)] = 1.0;
         // dF/dz = A p (z = ln(p / P_REF)), dF/ds = k.
         jac[(V, Z)] = -c.area * p / self.mass;
@@ -176,11 +185,7 @@ impl OdeSystem<N> for ForceDriven {
     /// The integrand of the mean force, [`Quadrature`], is the force on the guide.
     fn rhs_and_integrand(&self, t: f64, y: &State) -> (State, f64) {
         let (f4, p) = self.tensioner.rhs_in_motion(&motion(y), &hydraulic(y));
-        let mut rhs = State::zeros();
-        rhs.fixed_rows_mut::<N_HYDRAULIC>(0).copy_from(&f4);
-        rhs[S] = y[V];
-        rhs[V] = self.acceleration(t, y, p);
-        (rhs, self.force(y))
+        (self.with_motion(t, y, &f4, p), self.force(y))
     }
 
     fn jacobian(&self, t: f64, y: &State) -> (SMatrix<f64, N, N>, State) {

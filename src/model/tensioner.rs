@@ -448,6 +448,17 @@ impl Tensioner {
     /// stroke and the velocity enter): for [`super::plunger_motion`], whose stroke is a state.
     #[inline(always)]
     pub(crate) fn rhs_in_motion(&self, k: &Kinematics, y: &State) -> (State, f64) {
+        let e = self.evaluate(k, y);
+        (e.rhs, e.flows.p)
+    }
+
+    /// The right-hand side at state `y` with the plunger moving as `k`, with what it computed
+    /// on the way: the one place the right-hand side is written, so that the stages' values
+    /// ([`Tensioner::rhs_in_motion`]) and the step start's (with the Jacobian,
+    /// [`Tensioner::rhs_jacobian_in_motion`]) are the same numbers. Inlined into both: the
+    /// right-hand side alone drops what only the Jacobian reads.
+    #[inline(always)]
+    fn evaluate(&self, k: &Kinematics, y: &State) -> Evaluation {
         let c = &self.coef;
         let f = self.flows(y);
         let volume = chamber::volume(c.v0, c.area, k.s);
@@ -461,16 +472,43 @@ impl Tensioner {
         } else {
             0.0
         };
-        let dz = a.over_p * (q * inv_volume + released);
+        let s_flow = q * inv_volume + released;
+        let dz = a.over_p * s_flow;
         let inflow = f.check_valve.max(0.0);
         let dr = a.rate.rate - a.excess * inflow * a.vm * inv_volume;
-        if self.mode == BallMode::Free {
+        let rhs = if self.mode == BallMode::Free {
             let acc = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;
-            (State::new(dz, y[W], acc, dr), f.p)
+            State::new(dz, y[W], acc, dr)
         } else {
-            (State::new(dz, 0.0, 0.0, dr), f.p)
+            State::new(dz, 0.0, 0.0, dr)
+        };
+        Evaluation {
+            flows: f,
+            air: a,
+            inv_volume,
+            q,
+            s_flow,
+            inflow,
+            rhs,
         }
     }
+}
+
+/// The right-hand side at one state and the intermediate values the Jacobian reuses.
+#[derive(Clone, Copy, Debug)]
+struct Evaluation {
+    flows: Flows,
+    air: AirTerms,
+    /// `1 / V` of the chamber.
+    inv_volume: f64,
+    /// Net compression flow, [`chamber::compression_flow`].
+    q: f64,
+    /// `q / V` plus the released air's volume rate per unit volume: `dz/dt = (E/p) s_flow`.
+    s_flow: f64,
+    /// Flow into the chamber through the check valve, not below zero.
+    inflow: f64,
+    /// The right-hand side.
+    rhs: State,
 }
 
 impl OdeSystem<N> for Tensioner {
@@ -659,34 +697,22 @@ impl Tensioner {
         y: &State,
     ) -> (State, SMatrix<f64, N, N>, State, InputDerivatives<N, 2>) {
         let c = &self.coef;
-        let f = self.flows(y);
-        let volume = chamber::volume(c.v0, c.area, k.s);
-        let inv_volume = 1.0 / volume;
-        let q = chamber::compression_flow(f.check_valve, f.leakage + f.relief, c.area, k.v);
-        let a = self.air_terms(f.p, y);
+        let Evaluation {
+            flows: f,
+            air: a,
+            inv_volume,
+            q,
+            s_flow,
+            inflow,
+            rhs,
+        } = self.evaluate(k, y);
         let r = y[R];
         let st = c
             .mixture
             .stiffness_of(f.p, (1.0 - a.r) * a.vo1, a.r * a.va1, a.e_oil);
         let g = a.va1 / (a.vm * (1.0 - r));
-        // The released air's term rounded as `rhs_in_motion` rounds it: the two right-hand
-        // sides must agree bit for bit (`rate * g` differed from it in the last digit).
-        let released = if a.rate.rate != 0.0 {
-            a.rate.rate * a.va1 / (a.vm * (1.0 - r))
-        } else {
-            0.0
-        };
-        let s_flow = q * inv_volume + released;
         let dq_dz = f.p * (f.d_check_valve_dp - c.g_leak - f.d_relief_dp);
-        let inflow = f.check_valve.max(0.0);
         let open = if f.check_valve > 0.0 { 1.0 } else { 0.0 };
-
-        let mut rhs = State::new(
-            a.over_p * s_flow,
-            0.0,
-            0.0,
-            a.rate.rate - a.excess * inflow * a.vm * inv_volume,
-        );
         let mut jac = SMatrix::<f64, N, N>::zeros();
         // d ln g / d ln p = -1/kappa - p dvm/dp / vm; d ln g / dr = -dvm/dr / vm + 1/(1 - r).
         let dlng_dlnp = -1.0 / c.mixture.kappa - a.p_dvm_dp / a.vm;
@@ -716,8 +742,6 @@ impl Tensioner {
             a.rate.d_dr - inflow * a.vm * inv_volume - a.excess * inflow * a.dvm_dr * inv_volume;
         let dfdt_r = -a.excess * inflow * a.vm * c.area * k.v * inv_volume * inv_volume;
         if self.mode == BallMode::Free {
-            rhs[X] = y[W];
-            rhs[W] = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;
             jac[(X, W)] = 1.0;
             let film = c.squeeze.force(y[X], y[W], f.p);
             jac[(W, Z)] = (-c.ball_area + film.d_dp) * f.p / c.ball_mass;

@@ -1,8 +1,14 @@
-//! The ball check valve between the supply and the chamber: ball dynamics (Eq. (2)), flow area
-//! of the lifted ball over a sharp-edged seat (Eq. (5)), orifice flow (Eqs. (3)-(4)) and the
-//! squeeze film that damps the ball near its seat (not in the paper: docs/physics.md).
+//! The ball check valve between the supply and the chamber: ball dynamics (Eq. (2)) with its
+//! seat and stop as contacts (impacts with restitution), flow area of the lifted ball over a
+//! sharp-edged seat (Eq. (5)), orifice flow (Eqs. (3)-(4)) and the squeeze film that damps the
+//! ball near its seat (not in the paper: docs/physics.md). [`CheckValve`] holds the laws and
+//! their derivatives; [`super::tensioner`] puts them into the state equations.
 
+use crate::variables::Params;
 use std::f64::consts::PI;
+
+/// Ball speeds below this after an impact (m/s) end the bounce: the ball sticks.
+pub const STICK_SPEED: f64 = 1e-4;
 
 /// Where the ball is: on its seat, between seat and stop, or on the stop of its cage.
 /// The seat and the stop are contacts handled as events, not as stiff springs.
@@ -86,7 +92,8 @@ pub struct SqueezeFilm {
     h_r: f64,
 }
 
-/// The squeeze film's force on the ball (opening positive) and its slopes.
+/// A force on the ball (opening positive) and its slopes: the squeeze film's
+/// ([`SqueezeFilm::force`]), or the net force's slopes ([`CheckValve::ball_force_slopes`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FilmForce {
     /// Force (N).
@@ -163,6 +170,208 @@ impl SqueezeFilm {
     }
 }
 
+/// The valve's ball, spring, seat and orifice at one oil temperature: the ball's force balance
+/// (Eq. (2) with the squeeze film), its events and impacts, and the flow through the open
+/// valve (Eqs. (3)-(5)), each with the slopes the Jacobian needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckValve {
+    /// Seat geometry.
+    pub seat: Seat,
+    /// Area the pressure difference acts on at the ball (m2): the seat circle.
+    pub ball_area: f64,
+    /// Ball mass (kg).
+    pub ball_mass: f64,
+    /// Check spring stiffness (N/m).
+    pub ball_k: f64,
+    /// Check spring preload (N).
+    pub ball_f0: f64,
+    /// Ball damping (N s/m).
+    pub ball_c: f64,
+    /// Squeeze film between ball and seat, if modelled.
+    pub squeeze: SqueezeFilm,
+    /// Maximum lift (m).
+    pub x_max: f64,
+    /// `Cd sqrt(2/rho)` of the orifice law.
+    pub orifice_gain: f64,
+    /// Laminar transition pressure difference (Pa).
+    pub dp_transition: f64,
+    /// Coefficient of restitution at seat and stop.
+    pub restitution: f64,
+    /// Reverse flow through the open valve allowed.
+    pub reverse_flow: bool,
+}
+
+/// Flow through the check valve into the chamber (m3/s) and its slopes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ValveFlow {
+    /// Flow into the chamber (negative: reverse flow through the open valve).
+    pub q: f64,
+    /// d q / d chamber pressure (m3/(s Pa)).
+    pub d_dp: f64,
+    /// d q / d lift (m2/s).
+    pub d_dx: f64,
+}
+
+impl CheckValve {
+    /// The valve of (validated) parameters `p` with oil of density `rho` and dynamic viscosity
+    /// `mu`.
+    pub fn new(p: &Params, rho: f64, mu: f64) -> Self {
+        let seat_r = 0.5 * p.cv_d_seat;
+        CheckValve {
+            seat: Seat::new(p.cv_r_ball, p.cv_d_seat),
+            ball_area: PI * seat_r * seat_r,
+            ball_mass: p.cv_m_ball,
+            ball_k: p.cv_k,
+            ball_f0: p.cv_f0,
+            ball_c: p.cv_c,
+            squeeze: if Params::flag(p.cv_squeeze_film) {
+                SqueezeFilm::new(p.cv_r_ball, p.cv_d_seat, mu, p.cv_roughness)
+            } else {
+                SqueezeFilm::none()
+            },
+            x_max: p.cv_x_max,
+            orifice_gain: p.cv_cd * (2.0 / rho).sqrt(),
+            dp_transition: p.cv_dp_transition,
+            restitution: p.cv_restitution,
+            reverse_flow: Params::flag(p.cv_reverse_flow),
+        }
+    }
+
+    /// The lift in `mode` whose lift state is `x`: zero on the seat, `x_max` at the stop.
+    #[inline]
+    pub fn lift(&self, mode: BallMode, x: f64) -> f64 {
+        match mode {
+            BallMode::Seated => 0.0,
+            BallMode::Free => x,
+            BallMode::AtStop => self.x_max,
+        }
+    }
+
+    /// Flow into the chamber from the supply at `supply_p` with the chamber at `p` and the ball
+    /// in `mode` at lift state `x`, Eqs. (3)-(5): the orifice law through the frustum area;
+    /// none while seated, none at a negative lift (before the seat event is located), and none
+    /// backwards unless reverse flow is allowed (Eq. (4)).
+    #[inline(always)]
+    pub fn flow(&self, mode: BallMode, x: f64, supply_p: f64, p: f64) -> ValveFlow {
+        let x = if mode == BallMode::Seated { 0.0 } else { x };
+        let dp = supply_p - p;
+        if x > 0.0 && (dp > 0.0 || self.reverse_flow) {
+            let (phi, dphi) = orifice_law(dp, self.dp_transition);
+            let area = self.seat.flow_area(x);
+            ValveFlow {
+                q: self.orifice_gain * area * phi,
+                d_dp: -self.orifice_gain * area * dphi,
+                d_dx: self.orifice_gain * self.seat.flow_area_slope(x) * phi,
+            }
+        } else {
+            ValveFlow::default()
+        }
+    }
+
+    /// Net force on the ball (N, opening positive) with the supply at `supply_p`, the chamber
+    /// at `p`, lift `x` and velocity `w`: Eq. (2) with the pressure difference acting on the
+    /// seat circle, and the squeeze film.
+    #[inline(always)]
+    pub fn ball_force(&self, supply_p: f64, p: f64, x: f64, w: f64) -> f64 {
+        self.ball_area * (supply_p - p) - self.ball_f0 - self.ball_k * x - self.ball_c * w
+            + self.squeeze.force(x, w, p).force
+    }
+
+    /// The slopes of [`CheckValve::ball_force`] in the chamber pressure, the lift and the
+    /// velocity (its `force` is the film's alone).
+    #[inline(always)]
+    pub fn ball_force_slopes(&self, p: f64, x: f64, w: f64) -> FilmForce {
+        let film = self.squeeze.force(x, w, p);
+        FilmForce {
+            force: film.force,
+            d_dx: -self.ball_k + film.d_dx,
+            d_dw: -self.ball_c + film.d_dw,
+            d_dp: -self.ball_area + film.d_dp,
+        }
+    }
+
+    /// Number of event functions in `mode`: seat and stop in flight, one to leave a contact.
+    pub fn event_count(mode: BallMode) -> usize {
+        match mode {
+            BallMode::Free => 2,
+            BallMode::Seated | BallMode::AtStop => 1,
+        }
+    }
+
+    /// Event function `i` in `mode`, positive while the mode holds, at chamber pressure `p`
+    /// and lift `x`: in flight the lift (`i = 0`, the seat) and the room to the stop; seated,
+    /// minus the opening force at rest (the ball lifts off when it turns positive); at the
+    /// stop, the force at rest (the ball leaves when it turns towards the seat).
+    pub fn event(&self, mode: BallMode, i: usize, supply_p: f64, p: f64, x: f64) -> f64 {
+        match (mode, i) {
+            (BallMode::Free, 0) => x,
+            (BallMode::Free, _) => self.x_max - x,
+            (BallMode::Seated, _) => -self.ball_force(supply_p, p, 0.0, 0.0),
+            (BallMode::AtStop, _) => self.ball_force(supply_p, p, self.x_max, 0.0),
+        }
+    }
+
+    /// `(d/dp, d/dx)` of [`CheckValve::event`] (constants: the event functions are affine in
+    /// `p` and `x`, and the film exerts no force on a ball at rest).
+    pub fn event_slopes(&self, mode: BallMode, i: usize) -> (f64, f64) {
+        match (mode, i) {
+            (BallMode::Free, 0) => (0.0, 1.0),
+            (BallMode::Free, _) => (0.0, -1.0),
+            (BallMode::Seated, _) => (self.ball_area, 0.0),
+            (BallMode::AtStop, _) => (-self.ball_area, 0.0),
+        }
+    }
+
+    /// Applies event `i` of `*mode` to the lift `x` and velocity `w` at chamber pressure `p`.
+    /// On the seat (`i = 0`) or the stop the ball rebounds with the coefficient of
+    /// restitution, or, slower than [`STICK_SPEED`], comes to rest there and stays if the
+    /// force holds it (else it stays in flight, at rest, to leave again); a seated ball lifts
+    /// off and one at the stop leaves it, at rest. Returns `dw+/dw-`: `-e` on a rebound, zero
+    /// otherwise (the lift is set to a constant by every event).
+    pub fn apply_event(
+        &self,
+        mode: &mut BallMode,
+        i: usize,
+        supply_p: f64,
+        p: f64,
+        x: &mut f64,
+        w: &mut f64,
+    ) -> f64 {
+        match (*mode, i) {
+            (BallMode::Free, _) => {
+                let (contact, rests, sign) = if i == 0 {
+                    (0.0, BallMode::Seated, 1.0)
+                } else {
+                    (self.x_max, BallMode::AtStop, -1.0)
+                };
+                let rebound = -self.restitution * *w;
+                *x = contact;
+                // Away from the contact: up off the seat, down off the stop.
+                if sign * rebound > STICK_SPEED {
+                    *w = rebound;
+                    return -self.restitution;
+                }
+                *w = 0.0;
+                // Held there: pressed onto the seat, or pushed against the stop.
+                if sign * self.ball_force(supply_p, p, contact, 0.0) <= 0.0 {
+                    *mode = rests;
+                }
+            }
+            (BallMode::Seated, _) => {
+                *mode = BallMode::Free;
+                *x = 0.0;
+                *w = 0.0;
+            }
+            (BallMode::AtStop, _) => {
+                *mode = BallMode::Free;
+                *x = self.x_max;
+                *w = 0.0;
+            }
+        }
+        0.0
+    }
+}
+
 /// Turbulent orifice law with a laminar core: `phi(dp) = dp / (dp^2 + dp_t^2)^(1/4)` equals
 /// `sign(dp) sqrt(|dp|)` for `|dp| >> dp_t` and `dp / sqrt(dp_t)` for `|dp| << dp_t`, so the flow
 /// `Cd A sqrt(2/rho) phi(dp)` of Eq. (3) has a finite slope at zero. Returns `(phi, dphi/ddp)`.
@@ -195,6 +404,65 @@ mod tests {
         let x = 2e-4;
         let fd = (s.flow_area(x + 1e-9) - s.flow_area(x - 1e-9)) / 2e-9;
         assert!((fd / s.flow_area_slope(x) - 1.0).abs() < 1e-7);
+    }
+
+    fn table1_valve() -> CheckValve {
+        let p = Params {
+            cv_restitution: 0.5,
+            ..Params::default()
+        };
+        CheckValve::new(&p, 850.0, 0.008)
+    }
+
+    #[test]
+    fn impacts_rebound_or_stick() {
+        let v = table1_valve();
+        let supply_p = 5e5;
+        // Onto the seat at 0.1 m/s: back up at 0.05 m/s, still in flight.
+        let (mut mode, mut x, mut w) = (BallMode::Free, -1e-9, -0.1);
+        let dw = v.apply_event(&mut mode, 0, supply_p, 1e6, &mut x, &mut w);
+        assert_eq!((mode, x, w, dw), (BallMode::Free, 0.0, 0.05, -0.5));
+        // Too slow to bounce, and pressed on: seated.
+        let (mut mode, mut x, mut w) = (BallMode::Free, -1e-9, -1e-4);
+        let dw = v.apply_event(&mut mode, 0, supply_p, 1e6, &mut x, &mut w);
+        assert_eq!((mode, x, w, dw), (BallMode::Seated, 0.0, 0.0, 0.0));
+        // Too slow to bounce off the stop, but pulled back by the chamber pressure: in flight.
+        let (mut mode, mut x, mut w) = (BallMode::Free, v.x_max, 1e-4);
+        let dw = v.apply_event(&mut mode, 1, supply_p, 1e6, &mut x, &mut w);
+        assert_eq!((mode, x, w, dw), (BallMode::Free, v.x_max, 0.0, 0.0));
+        // Onto the stop fast: rebound towards the seat.
+        let (mut mode, mut x, mut w) = (BallMode::Free, v.x_max, 0.2);
+        let dw = v.apply_event(&mut mode, 1, supply_p, 1e4, &mut x, &mut w);
+        assert_eq!((mode, x, w, dw), (BallMode::Free, v.x_max, -0.1, -0.5));
+        // Seated lifts off, at the stop leaves it, at rest.
+        let (mut mode, mut x, mut w) = (BallMode::Seated, 3e-6, 0.3);
+        v.apply_event(&mut mode, 0, supply_p, 1e4, &mut x, &mut w);
+        assert_eq!((mode, x, w), (BallMode::Free, 0.0, 0.0));
+    }
+
+    #[test]
+    fn event_slopes_match_differences() {
+        let v = table1_valve();
+        for (mode, n) in [
+            (BallMode::Free, 2),
+            (BallMode::Seated, 1),
+            (BallMode::AtStop, 1),
+        ] {
+            assert_eq!(CheckValve::event_count(mode), n);
+            for i in 0..n {
+                let (p, x) = (3e5, 1e-4);
+                let g = |p: f64, x: f64| v.event(mode, i, 5e5, p, x);
+                let (d_dp, d_dx) = v.event_slopes(mode, i);
+                let fd_p = (g(p + 1.0, x) - g(p - 1.0, x)) / 2.0;
+                let fd_x = (g(p, x + 1e-7) - g(p, x - 1e-7)) / 2e-7;
+                assert!(
+                    (fd_p - d_dp).abs() <= 1e-9 * d_dp.abs().max(1e-9),
+                    "{:?}",
+                    mode
+                );
+                assert!((fd_x - d_dx).abs() <= 1e-6, "{:?} {} {}", mode, fd_x, d_dx);
+            }
+        }
     }
 
     #[test]

@@ -1,4 +1,5 @@
-//! Laminar leakage through the plunger clearance, Eqs. (6)-(7).
+//! Laminar leakage through the plunger clearance, Eqs. (6)-(7): the clearance's conductance and
+//! the flow through it.
 
 use std::f64::consts::PI;
 
@@ -13,6 +14,14 @@ use std::f64::consts::PI;
 /// (docs/physics.md). With `eps` = 0, as assumed by default, both forms agree.
 pub fn conductance(d: f64, h: f64, l: f64, mu: f64, eps: f64) -> f64 {
     PI * d * h.powi(3) / (12.0 * mu * l) * (1.0 + 1.5 * eps * eps)
+}
+
+/// Leakage flow (m3/s) out of the chamber at pressure `p` to ambient at `p_amb` through the
+/// clearance of conductance `g` ([`conductance`]), Eq. (6): `G (p - p_a)`, and its slope
+/// d/dp.
+#[inline(always)]
+pub fn flow(g: f64, p: f64, p_amb: f64) -> (f64, f64) {
+    (g * (p - p_amb), g)
 }
 
 #[cfg(test)]

@@ -5,12 +5,19 @@
 //! whatever the integrator tries; its error is then a relative pressure error), ball lift,
 //! ball velocity and the chamber's free air (volume fraction at `oil.airReferencePressure`,
 //! [`super::air`]). The discrete mode is the ball's [`BallMode`].
+//!
+//! The laws, with their derivatives, are the components': the check valve's flow, force
+//! balance, events and impacts ([`super::check_valve`]), the leakage ([`super::leakage`]), the
+//! relief valve ([`super::relief`]), the chamber ([`super::chamber`]), the mixture and its
+//! free air ([`super::oil`], [`super::air`]). This module holds the state vector, assembles the
+//! right-hand side from them and builds the Jacobian's structure.
 
 use super::air::Release;
-use super::check_valve::{orifice_law, BallMode, Seat, SqueezeFilm};
+use super::check_valve::{BallMode, CheckValve, ValveFlow};
 use super::excitation::{Excitation, Kinematics};
 use super::oil::{self, Mixture};
-use super::{chamber, leakage, plunger, relief};
+use super::relief::Relief;
+use super::{chamber, leakage, plunger};
 use crate::solver::{InputDerivatives, InputSensitivity, OdeSystem, Quadrature};
 use crate::variables::Params;
 use nalgebra::{SMatrix, SVector};
@@ -22,9 +29,6 @@ pub const P_REF: f64 = 1.0e5;
 /// Lowest pressure (Pa) the chamber starts from: a dry supply of 0 Pa absolute would make
 /// `ln p` infinite; below this the entrained air alone holds the pressure.
 pub const P_START_FLOOR: f64 = 100.0;
-
-/// Ball speeds below this after an impact (m/s) end the bounce: the ball sticks.
-const STICK_SPEED: f64 = 1e-4;
 
 /// Index of the log-pressure state.
 pub const Z: usize = 0;
@@ -70,32 +74,10 @@ pub struct Coefficients {
     pub mu: f64,
     /// Leakage conductance (m3/(s Pa)).
     pub g_leak: f64,
-    /// Check-valve seat geometry.
-    pub seat: Seat,
-    /// Area the pressure difference acts on at the ball (m2): the seat circle.
-    pub ball_area: f64,
-    /// Ball mass (kg).
-    pub ball_mass: f64,
-    /// Check spring stiffness (N/m).
-    pub ball_k: f64,
-    /// Check spring preload (N).
-    pub ball_f0: f64,
-    /// Ball damping (N s/m).
-    pub ball_c: f64,
-    /// Squeeze film between ball and seat, if modelled.
-    pub squeeze: SqueezeFilm,
-    /// Maximum lift (m).
-    pub x_max: f64,
-    /// `Cd sqrt(2/rho)` of the orifice law.
-    pub orifice_gain: f64,
-    /// Laminar transition pressure difference (Pa).
-    pub dp_transition: f64,
-    /// Coefficient of restitution at seat and stop.
-    pub restitution: f64,
-    /// Reverse flow through the open valve allowed.
-    pub reverse_flow: bool,
-    /// Relief valve `(cracking pressure, gain)`, if fitted.
-    pub relief: Option<(f64, f64)>,
+    /// The check valve: ball, spring, seat and orifice.
+    pub valve: CheckValve,
+    /// Relief valve ([`Relief::none`] if not fitted).
+    pub relief: Relief,
     /// Oil-air mixture; its `r0` is the supply's free air (`oil.airContent`).
     pub mixture: Mixture,
     /// Release of dissolved air, if the oil has any to release.
@@ -108,7 +90,6 @@ impl Coefficients {
         let area = plunger::area(p.plunger_r);
         let rho = oil::density(p.oil_rho15, p.oil_thermal_expansion, temperature);
         let mu = oil::kinematic_viscosity(p.oil_nu40, p.oil_nu100, temperature) * rho;
-        let seat_r = 0.5 * p.cv_d_seat;
         Coefficients {
             area,
             v0: chamber::oil_volume(p.chamber_v0, p.plunger_r_inner, p.plunger_bore_depth),
@@ -124,26 +105,11 @@ impl Coefficients {
                 mu,
                 p.leakage_eccentricity,
             ),
-            seat: Seat::new(p.cv_r_ball, p.cv_d_seat),
-            ball_area: std::f64::consts::PI * seat_r * seat_r,
-            ball_mass: p.cv_m_ball,
-            ball_k: p.cv_k,
-            ball_f0: p.cv_f0,
-            ball_c: p.cv_c,
-            squeeze: if Params::flag(p.cv_squeeze_film) {
-                SqueezeFilm::new(p.cv_r_ball, p.cv_d_seat, mu, p.cv_roughness)
-            } else {
-                SqueezeFilm::none()
-            },
-            x_max: p.cv_x_max,
-            orifice_gain: p.cv_cd * (2.0 / rho).sqrt(),
-            dp_transition: p.cv_dp_transition,
-            restitution: p.cv_restitution,
-            reverse_flow: Params::flag(p.cv_reverse_flow),
+            valve: CheckValve::new(p, rho, mu),
             relief: if Params::flag(p.relief_enabled) {
-                Some((p.relief_p_crack, p.relief_conductance))
+                Relief::new(p.relief_p_crack, p.relief_conductance)
             } else {
-                None
+                Relief::none()
             },
             mixture: Mixture {
                 e0: oil::bulk_modulus_at(p.oil_e0, p.oil_e_thermal_coefficient, temperature),
@@ -168,10 +134,9 @@ impl Coefficients {
 #[derive(Clone, Copy, Debug)]
 struct Flows {
     p: f64,
-    check_valve: f64,
-    d_check_valve_dp: f64,
-    d_check_valve_dx: f64,
+    check_valve: ValveFlow,
     leakage: f64,
+    d_leakage_dp: f64,
     relief: f64,
     d_relief_dp: f64,
 }
@@ -292,30 +257,13 @@ impl Tensioner {
     fn flows(&self, y: &State) -> Flows {
         let c = &self.coef;
         let p = Self::pressure(y);
-        let x = if self.mode == BallMode::Seated {
-            0.0
-        } else {
-            y[X]
-        };
-        let dp = self.supply_p - p;
-        let (mut check_valve, mut d_check_valve_dp, mut d_check_valve_dx) = (0.0, 0.0, 0.0);
-        if x > 0.0 && (dp > 0.0 || c.reverse_flow) {
-            let (phi, dphi) = orifice_law(dp, c.dp_transition);
-            let area = c.seat.flow_area(x);
-            check_valve = c.orifice_gain * area * phi;
-            d_check_valve_dp = -c.orifice_gain * area * dphi;
-            d_check_valve_dx = c.orifice_gain * c.seat.flow_area_slope(x) * phi;
-        }
-        let (relief, d_relief_dp) = match c.relief {
-            Some((p_crack, g)) => relief::flow(p, p_crack, g),
-            None => (0.0, 0.0),
-        };
+        let (leakage, d_leakage_dp) = leakage::flow(c.g_leak, p, c.p_amb);
+        let (relief, d_relief_dp) = c.relief.flow(p);
         Flows {
             p,
-            check_valve,
-            d_check_valve_dp,
-            d_check_valve_dx,
-            leakage: c.g_leak * (p - c.p_amb),
+            check_valve: c.valve.flow(self.mode, y[X], self.supply_p, p),
+            leakage,
+            d_leakage_dp,
             relief,
             d_relief_dp,
         }
@@ -352,14 +300,6 @@ impl Tensioner {
         }
     }
 
-    /// Net force on the ball (N, opening positive) at pressure `p`, lift `x`, velocity `w`:
-    /// Eq. (2) with the pressure difference acting on the seat circle, and the squeeze film.
-    fn ball_force(&self, p: f64, x: f64, w: f64) -> f64 {
-        let c = &self.coef;
-        c.ball_area * (self.supply_p - p) - c.ball_f0 - c.ball_k * x - c.ball_c * w
-            + c.squeeze.force(x, w, p).force
-    }
-
     /// The quantities a rig loop records at `(t, y)`: cheaper than [`Tensioner::outputs`].
     pub fn sample(&self, t: f64, y: &State) -> Sample {
         self.sample_with(&self.excitation.at(t), y, &self.flows(y))
@@ -379,12 +319,8 @@ impl Tensioner {
             force: plunger::force(c.spring_f0, c.spring_k, k.s, c.area, f.p, c.p_amb),
             pressure: f.p,
             leakage_flow: f.leakage,
-            check_valve_flow: f.check_valve,
-            ball_lift: match self.mode {
-                BallMode::Seated => 0.0,
-                BallMode::Free => y[X],
-                BallMode::AtStop => c.x_max,
-            },
+            check_valve_flow: f.check_valve.q,
+            ball_lift: c.valve.lift(self.mode, y[X]),
             free_air: y[R].max(0.0),
         }
     }
@@ -462,7 +398,7 @@ impl Tensioner {
         let c = &self.coef;
         let f = self.flows(y);
         let volume = chamber::volume(c.v0, c.area, k.s);
-        let q = chamber::compression_flow(f.check_valve, f.leakage + f.relief, c.area, k.v);
+        let q = chamber::compression_flow(f.check_valve.q, f.leakage + f.relief, c.area, k.v);
         let a = self.air_terms(f.p, y);
         let inv_volume = 1.0 / volume;
         // Released air adds its volume at p: M dr_kin v_air/(1 - r) per unit time, M = V/vm
@@ -474,10 +410,10 @@ impl Tensioner {
         };
         let s_flow = q * inv_volume + released;
         let dz = a.over_p * s_flow;
-        let inflow = f.check_valve.max(0.0);
+        let inflow = f.check_valve.q.max(0.0);
         let dr = a.rate.rate - a.excess * inflow * a.vm * inv_volume;
         let rhs = if self.mode == BallMode::Free {
-            let acc = self.ball_force(f.p, y[X], y[W]) / c.ball_mass;
+            let acc = c.valve.ball_force(self.supply_p, f.p, y[X], y[W]) / c.valve.ball_mass;
             State::new(dz, y[W], acc, dr)
         } else {
             State::new(dz, 0.0, 0.0, dr)
@@ -532,23 +468,15 @@ impl OdeSystem<N> for Tensioner {
         (rhs, jac, ft)
     }
 
+    /// The check ball's seat and stop ([`CheckValve::event`]).
     fn event_count(&self) -> usize {
-        match self.mode {
-            BallMode::Free => 2,
-            BallMode::Seated | BallMode::AtStop => 1,
-        }
+        CheckValve::event_count(self.mode)
     }
 
     fn event(&self, i: usize, _t: f64, y: &State) -> f64 {
-        let p = Self::pressure(y);
-        match (self.mode, i) {
-            (BallMode::Free, 0) => y[X],
-            (BallMode::Free, _) => self.coef.x_max - y[X],
-            // Seated: lifts off when the opening force becomes positive.
-            (BallMode::Seated, _) => -self.ball_force(p, 0.0, 0.0),
-            // At the stop: leaves when the net force turns towards the seat.
-            (BallMode::AtStop, _) => self.ball_force(p, self.coef.x_max, 0.0),
-        }
+        self.coef
+            .valve
+            .event(self.mode, i, self.supply_p, Self::pressure(y), y[X])
     }
 
     fn apply_event(&mut self, i: usize, t: f64, y: &mut State) {
@@ -603,14 +531,9 @@ impl InputSensitivity<N, 2> for Tensioner {
     }
 
     fn event_gradient(&self, i: usize, _t: f64, y: &State) -> State {
-        let p = Self::pressure(y);
-        let dforce_dz = -self.coef.ball_area * p;
-        match (self.mode, i) {
-            (BallMode::Free, 0) => State::new(0.0, 1.0, 0.0, 0.0),
-            (BallMode::Free, _) => State::new(0.0, -1.0, 0.0, 0.0),
-            (BallMode::Seated, _) => State::new(-dforce_dz, 0.0, 0.0, 0.0),
-            (BallMode::AtStop, _) => State::new(dforce_dz, 0.0, 0.0, 0.0),
-        }
+        let (d_dp, d_dx) = self.coef.valve.event_slopes(self.mode, i);
+        // z = ln(p / P_REF): d/dz = p d/dp.
+        State::new(d_dp * Self::pressure(y), d_dx, 0.0, 0.0)
     }
 
     /// Every event sets the lift to a constant (seat or stop), so `dx+/dy- = 0`; the velocity
@@ -622,49 +545,16 @@ impl InputSensitivity<N, 2> for Tensioner {
         _t: f64,
         y: &mut State,
     ) -> SMatrix<f64, N, N> {
-        let c = self.coef;
         let p = Self::pressure(y);
         let mut d = SMatrix::<f64, N, N>::identity();
         d[(X, X)] = 0.0;
-        d[(W, W)] = 0.0;
-        match (self.mode, i) {
-            (BallMode::Free, 0) => {
-                let rebound = -c.restitution * y[W];
-                y[X] = 0.0;
-                if rebound > STICK_SPEED {
-                    y[W] = rebound;
-                    d[(W, W)] = -c.restitution;
-                } else {
-                    y[W] = 0.0;
-                    if self.ball_force(p, 0.0, 0.0) <= 0.0 {
-                        self.mode = BallMode::Seated;
-                    }
-                }
-            }
-            (BallMode::Free, _) => {
-                let rebound = -c.restitution * y[W];
-                y[X] = c.x_max;
-                if rebound < -STICK_SPEED {
-                    y[W] = rebound;
-                    d[(W, W)] = -c.restitution;
-                } else {
-                    y[W] = 0.0;
-                    if self.ball_force(p, c.x_max, 0.0) >= 0.0 {
-                        self.mode = BallMode::AtStop;
-                    }
-                }
-            }
-            (BallMode::Seated, _) => {
-                self.mode = BallMode::Free;
-                y[X] = 0.0;
-                y[W] = 0.0;
-            }
-            (BallMode::AtStop, _) => {
-                self.mode = BallMode::Free;
-                y[X] = c.x_max;
-                y[W] = 0.0;
-            }
-        }
+        let (mut x, mut w) = (y[X], y[W]);
+        d[(W, W)] =
+            self.coef
+                .valve
+                .apply_event(&mut self.mode, i, self.supply_p, p, &mut x, &mut w);
+        y[X] = x;
+        y[W] = w;
         d
     }
 }
@@ -711,8 +601,8 @@ impl Tensioner {
             .mixture
             .stiffness_of(f.p, (1.0 - a.r) * a.vo1, a.r * a.va1, a.e_oil);
         let g = a.va1 / (a.vm * (1.0 - r));
-        let dq_dz = f.p * (f.d_check_valve_dp - c.g_leak - f.d_relief_dp);
-        let open = if f.check_valve > 0.0 { 1.0 } else { 0.0 };
+        let dq_dz = f.p * (f.check_valve.d_dp - f.d_leakage_dp - f.d_relief_dp);
+        let open = if f.check_valve.q > 0.0 { 1.0 } else { 0.0 };
         let mut jac = SMatrix::<f64, N, N>::zeros();
         // d ln g / d ln p = -1/kappa - p dvm/dp / vm; d ln g / dr = -dvm/dr / vm + 1/(1 - r).
         let dlng_dlnp = -1.0 / c.mixture.kappa - a.p_dvm_dp / a.vm;
@@ -723,7 +613,7 @@ impl Tensioner {
                 + dq_dz * inv_volume
                 + g * f.p * a.rate.d_dp
                 + rate_g * dlng_dlnp);
-        jac[(Z, X)] = a.over_p * inv_volume * f.d_check_valve_dx;
+        jac[(Z, X)] = a.over_p * inv_volume * f.check_valve.d_dx;
         // d ln(E/p) / dr of the mixture: d ln vm/dr - d ln(compliance)/dr.
         let dln_over_p_dr = {
             let compliance = -a.p_dvm_dp;
@@ -736,17 +626,18 @@ impl Tensioner {
         jac[(R, Z)] = f.p * a.rate.d_dp
             - a.excess
                 * inv_volume
-                * (f.p * f.d_check_valve_dp * open * a.vm + inflow * a.p_dvm_dp);
-        jac[(R, X)] = -a.excess * open * f.d_check_valve_dx * a.vm * inv_volume;
+                * (f.p * f.check_valve.d_dp * open * a.vm + inflow * a.p_dvm_dp);
+        jac[(R, X)] = -a.excess * open * f.check_valve.d_dx * a.vm * inv_volume;
         jac[(R, R)] =
             a.rate.d_dr - inflow * a.vm * inv_volume - a.excess * inflow * a.dvm_dr * inv_volume;
         let dfdt_r = -a.excess * inflow * a.vm * c.area * k.v * inv_volume * inv_volume;
         if self.mode == BallMode::Free {
             jac[(X, W)] = 1.0;
-            let film = c.squeeze.force(y[X], y[W], f.p);
-            jac[(W, Z)] = (-c.ball_area + film.d_dp) * f.p / c.ball_mass;
-            jac[(W, X)] = (-c.ball_k + film.d_dx) / c.ball_mass;
-            jac[(W, W)] = (-c.ball_c + film.d_dw) / c.ball_mass;
+            let ball = c.valve.ball_force_slopes(f.p, y[X], y[W]);
+            let m = c.valve.ball_mass;
+            jac[(W, Z)] = ball.d_dp * f.p / m;
+            jac[(W, X)] = ball.d_dx / m;
+            jac[(W, W)] = ball.d_dw / m;
         }
         let mut inputs = InputDerivatives {
             jac,
@@ -779,7 +670,7 @@ impl Tensioner {
                 let h_r = a.over_p * dln_over_p_dr;
                 let mut fs_y = SMatrix::<f64, N, N>::zeros();
                 fs_y[(Z, Z)] = (h_z * q + a.over_p * dq_dz) * sv;
-                fs_y[(Z, X)] = a.over_p * f.d_check_valve_dx * sv;
+                fs_y[(Z, X)] = a.over_p * f.check_valve.d_dx * sv;
                 fs_y[(Z, R)] = h_r * q * sv;
                 let av = c.area * inv_volume;
                 fs_y[(R, Z)] = (jac[(R, Z)] - f.p * a.rate.d_dp) * av;

@@ -15,8 +15,13 @@ impl OdeSystem<1> for Forced {
     fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
         SVector::<f64, 1>::new(-y[0] + t.sin())
     }
-    fn jacobian(&self, t: f64, _y: &SVector<f64, 1>) -> (SMatrix<f64, 1, 1>, SVector<f64, 1>) {
+    fn rhs_and_jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, 1>,
+    ) -> (SVector<f64, 1>, SMatrix<f64, 1, 1>, SVector<f64, 1>) {
         (
+            self.rhs(t, y),
             SMatrix::<f64, 1, 1>::new(-1.0),
             SVector::<f64, 1>::new(t.cos()),
         )
@@ -188,7 +193,11 @@ impl OdeSystem<3> for Robertson {
         let c = 3e7 * y[1] * y[1];
         SVector::<f64, 3>::new(a, -a - c, c)
     }
-    fn jacobian(&self, _t: f64, y: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+    fn rhs_and_jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, 3>,
+    ) -> (SVector<f64, 3>, SMatrix<f64, 3, 3>, SVector<f64, 3>) {
         let j = SMatrix::<f64, 3, 3>::new(
             -0.04,
             1e4 * y[2],
@@ -200,7 +209,7 @@ impl OdeSystem<3> for Robertson {
             6e7 * y[1],
             0.0,
         );
-        (j, SVector::<f64, 3>::zeros())
+        (self.rhs(t, y), j, SVector::<f64, 3>::zeros())
     }
 }
 
@@ -299,12 +308,16 @@ impl OdeSystem<2> for Drop {
             SVector::<f64, 2>::new(y[1], -9.81)
         }
     }
-    fn jacobian(&self, _t: f64, _y: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+    fn rhs_and_jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, 2>,
+    ) -> (SVector<f64, 2>, SMatrix<f64, 2, 2>, SVector<f64, 2>) {
         let mut j = SMatrix::<f64, 2, 2>::zeros();
         if !self.landed {
             j[(0, 1)] = 1.0;
         }
-        (j, SVector::<f64, 2>::zeros())
+        (self.rhs(t, y), j, SVector::<f64, 2>::zeros())
     }
     fn event_count(&self) -> usize {
         if self.landed {

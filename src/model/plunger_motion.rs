@@ -188,11 +188,6 @@ impl OdeSystem<N> for ForceDriven {
         (self.with_motion(t, y, &f4, p), self.force(y))
     }
 
-    fn jacobian(&self, t: f64, y: &State) -> (SMatrix<f64, N, N>, State) {
-        let (_, jac, ft, _) = self.rhs_jacobian(t, y);
-        (jac, ft)
-    }
-
     fn rhs_and_jacobian(&self, t: f64, y: &State) -> (State, SMatrix<f64, N, N>, State) {
         let (rhs, jac, ft, _) = self.rhs_jacobian(t, y);
         (rhs, jac, ft)

@@ -458,11 +458,6 @@ impl OdeSystem<N> for Tensioner {
         self.rhs_and_pressure(t, y)
     }
 
-    fn jacobian(&self, t: f64, y: &State) -> (SMatrix<f64, N, N>, State) {
-        let (_, jac, ft) = self.rhs_and_jacobian(t, y);
-        (jac, ft)
-    }
-
     fn rhs_and_jacobian(&self, t: f64, y: &State) -> (State, SMatrix<f64, N, N>, State) {
         let (rhs, jac, ft, _) = self.rhs_jacobian_inputs::<false>(t, y);
         (rhs, jac, ft)

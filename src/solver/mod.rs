@@ -41,18 +41,22 @@ pub trait OdeSystem<const N: usize> {
         (self.rhs(t, y), f64::NAN)
     }
 
-    /// Jacobian `df/dy` and the partial derivative `df/dt` at `(t, y)`.
-    fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>);
-
-    /// `f(t, y)`, `df/dy` and `df/dt` together: systems whose Jacobian shares work with the
-    /// right-hand side override this (the integrator needs all three at every step start).
+    /// `f(t, y)`, the Jacobian `df/dy` and the partial derivative `df/dt` at `(t, y)`: the one
+    /// place a system writes its Jacobian. They come together because the integrator needs all
+    /// three at every step start, and a Jacobian shares most of its work with the right-hand
+    /// side; its `f` must equal [`OdeSystem::rhs`]'s bit for bit.
     fn rhs_and_jacobian(
         &self,
         t: f64,
         y: &SVector<f64, N>,
-    ) -> (SVector<f64, N>, SMatrix<f64, N, N>, SVector<f64, N>) {
-        let (jac, ft) = self.jacobian(t, y);
-        (self.rhs(t, y), jac, ft)
+    ) -> (SVector<f64, N>, SMatrix<f64, N, N>, SVector<f64, N>);
+
+    /// `df/dy` and `df/dt` alone (the sensitivities' difference quotients of the Jacobian):
+    /// [`OdeSystem::rhs_and_jacobian`] without its `f`.
+    #[inline(always)]
+    fn jacobian(&self, t: f64, y: &SVector<f64, N>) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let (_, jac, ft) = self.rhs_and_jacobian(t, y);
+        (jac, ft)
     }
 
     /// Number of event functions active in the current mode (at most [`MAX_EVENTS`]).

@@ -367,3 +367,48 @@ fn event_is_located_exactly_and_applied_once() {
     assert_event_located::<Rodas4Tableau>();
     assert_event_located::<Rodas5Tableau>();
 }
+
+/// A seven-stage tableau: RODAS5's coefficients cut after its seventh stage. Not a method of
+/// any order; it has the stage count the stepper once got wrong (it ran a seven-stage
+/// tableau's stages as eight).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct SevenStages;
+
+impl Tableau for SevenStages {
+    const STAGES: usize = 7;
+    const OWN_ROWS: usize = <Rodas5Tableau as Tableau>::OWN_ROWS;
+    const DENSE_ROWS: usize = <Rodas5Tableau as Tableau>::DENSE_ROWS;
+    const GAMMA: f64 = <Rodas5Tableau as Tableau>::GAMMA;
+    const C: [f64; 8] = <Rodas5Tableau as Tableau>::C;
+    const D: [f64; 8] = <Rodas5Tableau as Tableau>::D;
+    const A: [[f64; 8]; 8] = <Rodas5Tableau as Tableau>::A;
+    const CC: [[f64; 8]; 8] = <Rodas5Tableau as Tableau>::CC;
+    const H: [[f64; 8]; 3] = <Rodas5Tableau as Tableau>::H;
+    fn controller_root(x: f64) -> f64 {
+        <Rodas5Tableau as Tableau>::controller_root(x)
+    }
+}
+
+/// Every accepted step of `T` with fixed steps costs one right-hand side with the Jacobian and
+/// one per further stage: `T::STAGES` in all, no more, no fewer.
+fn assert_stage_count<T: Tableau>() {
+    let mut solver =
+        Rosenbrock::<1, T>::new(fixed_step::<1>(0.125), 0.0, SVector::<f64, 1>::new(1.0));
+    solver.advance_to(&mut Forced, 1.0).unwrap();
+    let stats = solver.stats();
+    assert_eq!(stats.rejected, 0);
+    assert_eq!(stats.steps, 8);
+    assert_eq!(
+        stats.rhs_evals,
+        stats.jacobian_evals * T::STAGES as u64,
+        "{} stages",
+        T::STAGES
+    );
+}
+
+#[test]
+fn each_step_evaluates_every_stage_once() {
+    assert_stage_count::<Rodas4Tableau>();
+    assert_stage_count::<Rodas5Tableau>();
+    assert_stage_count::<SevenStages>();
+}

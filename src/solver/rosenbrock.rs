@@ -801,39 +801,42 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         ft: &SVector<f64, N>,
         h: f64,
     ) -> Option<Trial<N>> {
+        // A tableau with more stages than are written out below does not compile.
+        #[allow(clippy::let_unit_value)]
+        let () = StageCount::<T>::CHECKED;
         let t = self.t;
         let y = self.y;
         let e = SMatrix::<f64, N, N>::identity() * (1.0 / (h * T::GAMMA)) - jac;
         let lu = SmallLu::new(&e)?;
-        let inv_h = 1.0 / h;
-        let mut u = [SVector::<f64, N>::zeros(); MAX_STAGES];
+        let start = StepStart {
+            lu: &lu,
+            t,
+            y: &y,
+            h,
+            inv_h: 1.0 / h,
+            ft,
+        };
+        let mut stages = Stages {
+            u: [SVector::<f64, N>::zeros(); MAX_STAGES],
+            args: [y; MAX_STAGES],
+            g: [f64::NAN; MAX_STAGES],
+        };
         // The stages one by one with their index a constant, so that every sum over the earlier
         // increments unrolls (a loop over the stages left them as loops: 4.4 % of the rig's
         // instructions); the stages a method does not have are skipped at compile time.
-        u[0] = lu.solve(&(f0 + ft * (h * T::D[0])));
-        let mut args = [y; MAX_STAGES];
-        let mut g = [f64::NAN; MAX_STAGES];
-        let mut arg = y;
-        arg = self.stage::<S, 1>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-        args[1] = arg;
-        arg = self.stage::<S, 2>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-        args[2] = arg;
-        arg = self.stage::<S, 3>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-        args[3] = arg;
-        arg = self.stage::<S, 4>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-        args[4] = arg;
-        arg = self.stage::<S, 5>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-        args[5] = arg;
-        if T::STAGES > 6 {
-            arg = self.stage::<S, 6>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-            args[6] = arg;
-            arg = self.stage::<S, 7>(sys, &lu, &mut u, &mut g, t, &y, &arg, h, inv_h, ft);
-            args[7] = arg;
-        }
+        stages.u[0] = lu.solve(&(f0 + ft * (h * T::D[0])));
+        self.stage::<S, 1>(sys, &start, &mut stages);
+        self.stage::<S, 2>(sys, &start, &mut stages);
+        self.stage::<S, 3>(sys, &start, &mut stages);
+        self.stage::<S, 4>(sys, &start, &mut stages);
+        self.stage::<S, 5>(sys, &start, &mut stages);
+        self.stage::<S, 6>(sys, &start, &mut stages);
+        self.stage::<S, 7>(sys, &start, &mut stages);
+        let Stages { u, args, g } = stages;
         // Stiffly accurate: the new solution is the last stage's argument plus its increment,
         // and that increment is the error estimate.
         let last = u[T::STAGES - 1];
-        let y_new = arg + last;
+        let y_new = args[T::STAGES - 1] + last;
         let mut sum = 0.0;
         for k in 0..N {
             let scale = self.config.atol[k] + self.config.rtol * y[k].abs().max(y_new[k].abs());
@@ -861,47 +864,83 @@ impl<const N: usize, T: Tableau> Rosenbrock<N, T> {
         })
     }
 
-    /// Stage `I` (1 to `T::STAGES - 1`) of a trial: its right-hand side at its argument (up to
-    /// `T::OWN_ROWS`: `y + sum_j A[I][j] U_j`; after it: the previous argument `prev` plus the
-    /// previous increment), the coupling to the earlier increments, the time-derivative term,
-    /// and the solve for `U_I`; the quadrature's integrand there if the right-hand side gave
-    /// it, into `g[I]`. Returns the stage's argument.
-    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
+    /// Stage `I` (1 to [`WRITTEN_STAGES`] - 1; nothing from `T::STAGES` on) of a trial: its
+    /// right-hand side at its argument (up to `T::OWN_ROWS`: `y + sum_j A[I][j] U_j`; after
+    /// it: the previous stage's argument plus its increment), the coupling to the earlier
+    /// increments, the time-derivative term, and the solve for `U_I`, into `stages` with the
+    /// argument and the quadrature's integrand there if the right-hand side gave it.
+    #[allow(clippy::needless_range_loop)]
     #[inline(always)]
     fn stage<S: OdeSystem<N>, const I: usize>(
         &mut self,
         sys: &S,
-        lu: &SmallLu<N>,
-        u: &mut [SVector<f64, N>; MAX_STAGES],
-        g: &mut [f64; MAX_STAGES],
-        t: f64,
-        y: &SVector<f64, N>,
-        prev: &SVector<f64, N>,
-        h: f64,
-        inv_h: f64,
-        ft: &SVector<f64, N>,
-    ) -> SVector<f64, N> {
+        start: &StepStart<N>,
+        stages: &mut Stages<N>,
+    ) {
+        if I >= T::STAGES {
+            return;
+        }
+        let u = &mut stages.u;
         let arg = if I <= T::OWN_ROWS {
-            let mut a = *y;
+            let mut a = *start.y;
             for j in 0..I {
                 a += u[j] * T::A[I][j];
             }
             a
         } else {
-            prev + u[I - 1]
+            stages.args[I - 1] + u[I - 1]
         };
         self.stats.rhs_evals += 1;
-        let (mut b, g_i) = sys.rhs_and_integrand(t + T::C[I] * h, &arg);
-        g[I] = g_i;
+        let (mut b, g_i) = sys.rhs_and_integrand(start.t + T::C[I] * start.h, &arg);
+        stages.g[I] = g_i;
         for j in 0..I {
-            b += u[j] * (T::CC[I][j] * inv_h);
+            b += u[j] * (T::CC[I][j] * start.inv_h);
         }
         if T::D[I] != 0.0 {
-            b += ft * (h * T::D[I]);
+            b += start.ft * (start.h * T::D[I]);
         }
-        u[I] = lu.solve(&b);
-        arg
+        u[I] = start.lu.solve(&b);
+        stages.args[I] = arg;
     }
+}
+
+/// The stages [`Rosenbrock::trial`] writes out (stage 0 and `stage::<S, 1>` to
+/// `stage::<S, 7>`).
+const WRITTEN_STAGES: usize = 8;
+
+/// The compile-time check of a tableau's shape against the stepper: evaluated where a trial
+/// step is compiled for `T`, so a method with more stages than [`Rosenbrock::trial`] writes out
+/// (or rows out of order) fails to build instead of silently skipping stages.
+struct StageCount<T>(PhantomData<T>);
+
+impl<T: Tableau> StageCount<T> {
+    const CHECKED: () = assert!(
+        T::STAGES >= 2
+            && T::STAGES <= WRITTEN_STAGES
+            && T::STAGES <= MAX_STAGES
+            && T::OWN_ROWS < T::STAGES
+            && T::DENSE_ROWS <= 3,
+        "tableau shape: 2 to 8 stages, its own rows before the last, at most 3 dense rows"
+    );
+}
+
+/// What every stage of a trial reads: the step's start, its size and the factorised
+/// `I/(h gamma) - J`.
+struct StepStart<'a, const N: usize> {
+    lu: &'a SmallLu<N>,
+    t: f64,
+    y: &'a SVector<f64, N>,
+    h: f64,
+    inv_h: f64,
+    ft: &'a SVector<f64, N>,
+}
+
+/// What the stages of a trial write: their increments `U_i`, their arguments (stage 0: the
+/// step's start) and the quadrature's integrand where the right-hand side gave it.
+struct Stages<const N: usize> {
+    u: [SVector<f64, N>; MAX_STAGES],
+    args: [SVector<f64, N>; MAX_STAGES],
+    g: [f64; MAX_STAGES],
 }
 
 fn all_finite<const N: usize>(v: &SVector<f64, N>) -> bool {

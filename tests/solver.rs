@@ -15,8 +15,13 @@ impl OdeSystem<1> for Forced {
     fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
         SVector::<f64, 1>::new(-y[0] + t.sin())
     }
-    fn jacobian(&self, t: f64, _y: &SVector<f64, 1>) -> (SMatrix<f64, 1, 1>, SVector<f64, 1>) {
+    fn rhs_and_jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, 1>,
+    ) -> (SVector<f64, 1>, SMatrix<f64, 1, 1>, SVector<f64, 1>) {
         (
+            self.rhs(t, y),
             SMatrix::<f64, 1, 1>::new(-1.0),
             SVector::<f64, 1>::new(t.cos()),
         )
@@ -188,7 +193,11 @@ impl OdeSystem<3> for Robertson {
         let c = 3e7 * y[1] * y[1];
         SVector::<f64, 3>::new(a, -a - c, c)
     }
-    fn jacobian(&self, _t: f64, y: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+    fn rhs_and_jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, 3>,
+    ) -> (SVector<f64, 3>, SMatrix<f64, 3, 3>, SVector<f64, 3>) {
         let j = SMatrix::<f64, 3, 3>::new(
             -0.04,
             1e4 * y[2],
@@ -200,7 +209,7 @@ impl OdeSystem<3> for Robertson {
             6e7 * y[1],
             0.0,
         );
-        (j, SVector::<f64, 3>::zeros())
+        (self.rhs(t, y), j, SVector::<f64, 3>::zeros())
     }
 }
 
@@ -299,12 +308,16 @@ impl OdeSystem<2> for Drop {
             SVector::<f64, 2>::new(y[1], -9.81)
         }
     }
-    fn jacobian(&self, _t: f64, _y: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+    fn rhs_and_jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, 2>,
+    ) -> (SVector<f64, 2>, SMatrix<f64, 2, 2>, SVector<f64, 2>) {
         let mut j = SMatrix::<f64, 2, 2>::zeros();
         if !self.landed {
             j[(0, 1)] = 1.0;
         }
-        (j, SVector::<f64, 2>::zeros())
+        (self.rhs(t, y), j, SVector::<f64, 2>::zeros())
     }
     fn event_count(&self) -> usize {
         if self.landed {
@@ -353,4 +366,49 @@ fn assert_event_located<T: Tableau>() {
 fn event_is_located_exactly_and_applied_once() {
     assert_event_located::<Rodas4Tableau>();
     assert_event_located::<Rodas5Tableau>();
+}
+
+/// A seven-stage tableau: RODAS5's coefficients cut after its seventh stage. Not a method of
+/// any order; it has the stage count the stepper once got wrong (it ran a seven-stage
+/// tableau's stages as eight).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct SevenStages;
+
+impl Tableau for SevenStages {
+    const STAGES: usize = 7;
+    const OWN_ROWS: usize = <Rodas5Tableau as Tableau>::OWN_ROWS;
+    const DENSE_ROWS: usize = <Rodas5Tableau as Tableau>::DENSE_ROWS;
+    const GAMMA: f64 = <Rodas5Tableau as Tableau>::GAMMA;
+    const C: [f64; 8] = <Rodas5Tableau as Tableau>::C;
+    const D: [f64; 8] = <Rodas5Tableau as Tableau>::D;
+    const A: [[f64; 8]; 8] = <Rodas5Tableau as Tableau>::A;
+    const CC: [[f64; 8]; 8] = <Rodas5Tableau as Tableau>::CC;
+    const H: [[f64; 8]; 3] = <Rodas5Tableau as Tableau>::H;
+    fn controller_root(x: f64) -> f64 {
+        <Rodas5Tableau as Tableau>::controller_root(x)
+    }
+}
+
+/// Every accepted step of `T` with fixed steps costs one right-hand side with the Jacobian and
+/// one per further stage: `T::STAGES` in all, no more, no fewer.
+fn assert_stage_count<T: Tableau>() {
+    let mut solver =
+        Rosenbrock::<1, T>::new(fixed_step::<1>(0.125), 0.0, SVector::<f64, 1>::new(1.0));
+    solver.advance_to(&mut Forced, 1.0).unwrap();
+    let stats = solver.stats();
+    assert_eq!(stats.rejected, 0);
+    assert_eq!(stats.steps, 8);
+    assert_eq!(
+        stats.rhs_evals,
+        stats.jacobian_evals * T::STAGES as u64,
+        "{} stages",
+        T::STAGES
+    );
+}
+
+#[test]
+fn each_step_evaluates_every_stage_once() {
+    assert_stage_count::<Rodas4Tableau>();
+    assert_stage_count::<Rodas5Tableau>();
+    assert_stage_count::<SevenStages>();
 }

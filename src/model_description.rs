@@ -24,6 +24,8 @@
 //! std only (the FMU crate builds with rustc 1.63); the writer below escapes every attribute.
 //! Over 500 lines with its tests, which check the generated XML against the table line by line.
 
+use crate::fmi2::logging::LOG_CATEGORIES;
+use crate::fmi2::DEFAULT_FMU_TOLERANCE;
 use crate::variables::{self, Causality, VarType, Variability, Variable, GUID, MODEL_IDENTIFIER};
 use std::fmt::Write;
 
@@ -116,40 +118,10 @@ pub const UNITS: &[Unit] = &[
     unit("1", 0, 0, 0, 0, &[]),
 ];
 
-/// The FMU's log categories (`fmi2SetDebugLogging`), name and description; `fmi2::logging`
-/// maps the names to its flags and a test there checks that the two agree.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Mode changes, FMU state operations and check-ball seat/stop events",
-    ),
-    (
-        "logStatusWarning",
-        "Calls that return fmi2Warning, with the reason",
-    ),
-    (
-        "logStatusError",
-        "Calls that return fmi2Error: illegal call sequences, bad arguments, failed steps",
-    ),
-    (
-        "logStatusFatal",
-        "Calls that return fmi2Fatal: the instance cannot be used any more",
-    ),
-    ("logAll", "Every message of the other categories"),
-];
-
 /// `DefaultExperiment`: ten cycles of the paper's 100 Hz excitation.
 pub const DEFAULT_START_TIME: f64 = 0.0;
 /// Default stop time (s).
 pub const DEFAULT_STOP_TIME: f64 = 0.1;
-/// Default relative tolerance of the FMU's integrator (when `fmi2SetupExperiment` defines
-/// none), and the `DefaultExperiment`'s. Looser than the rig's
-/// [`crate::simulation::DEFAULT_TOLERANCE`] because a co-simulation's error is dominated by
-/// the inputs held linear over each communication step: with the baseline sine at 1e-4 s
-/// steps that is ~2e-3 of the stroke amplitude, while this tolerance keeps the force within
-/// 3e-5 of its peak of a 1e-10 run with the same inputs, at a third of the cost of 1e-6
-/// (`cargo bench --bench speed -- --co-simulation-only`; docs/solver.md).
-pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 /// Default communication step (s): 1000 steps per cycle at 100 Hz.
 pub const DEFAULT_STEP_SIZE: f64 = 1e-5;
 
@@ -254,7 +226,7 @@ pub fn model_description_xml() -> String {
         &[
             ("startTime", real(DEFAULT_START_TIME)),
             ("stopTime", real(DEFAULT_STOP_TIME)),
-            ("tolerance", real(DEFAULT_TOLERANCE)),
+            ("tolerance", real(DEFAULT_FMU_TOLERANCE)),
             ("stepSize", real(DEFAULT_STEP_SIZE)),
         ],
     );

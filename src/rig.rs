@@ -10,7 +10,7 @@
 //! [`RigSettings::periodic_tolerance`] (at least [`RigSettings::min_cycles`] cycles).
 
 use crate::model::{Excitation, Kinematics, Operating, Sample};
-use crate::simulation::{Simulation, DEFAULT_TOLERANCE};
+use crate::simulation::Simulation;
 use crate::solver::Rodas5Tableau;
 
 /// The rig integrates with RODAS5: at its default tolerance 1.3x cheaper than RODAS4 for a
@@ -57,12 +57,17 @@ impl Default for RigSettings {
             min_cycles: 3,
             max_cycles: 400,
             periodic_tolerance: 1e-5,
-            solver_tolerance: DEFAULT_TOLERANCE,
+            solver_tolerance: DEFAULT_RIG_TOLERANCE,
             min_steps_per_cycle: 32.0,
             max_steps: DEFAULT_MAX_STEPS,
         }
     }
 }
+
+/// Default relative tolerance of the rig's integrator: tighter than the FMU's
+/// [`crate::fmi2::DEFAULT_FMU_TOLERANCE`], since a rig's cycle has no communication-step error
+/// that would dominate it (docs/solver.md).
+pub const DEFAULT_RIG_TOLERANCE: f64 = 1e-6;
 
 /// The rig's default step budget: about 2-3 s of computing on one core (a periodic cycle from
 /// 0.1 Hz to 400 Hz takes a few hundred to a few thousand steps).

@@ -14,9 +14,6 @@ use crate::variables::{self, ParamError, Params};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-/// Default relative tolerance of the integrator.
-pub const DEFAULT_TOLERANCE: f64 = 1e-6;
-
 /// Model plus integrator, RODAS4 unless `T` says otherwise (the FMU's is RODAS4, the rig's
 /// RODAS5: docs/solver.md).
 #[derive(Clone, Debug, PartialEq)]

@@ -118,7 +118,7 @@ of 1e-6 s to 1e-4 s are intended, with rollback through <code>fmi2GetFMUstate</c
         model_description::real(model_description::DEFAULT_START_TIME),
         model_description::real(model_description::DEFAULT_STOP_TIME),
         model_description::real(model_description::DEFAULT_STEP_SIZE),
-        model_description::real(model_description::DEFAULT_TOLERANCE),
+        model_description::real(hydraulic_tensioner::fmi2::DEFAULT_FMU_TOLERANCE),
     );
     h.push_str("</body>\n</html>\n");
     h

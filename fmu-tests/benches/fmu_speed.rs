@@ -12,7 +12,7 @@
 
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmu_tests::{import, initialized_with_tolerance, sine};
-use hydraulic_tensioner::model_description::DEFAULT_TOLERANCE;
+use hydraulic_tensioner::fmi2::DEFAULT_FMU_TOLERANCE;
 use hydraulic_tensioner::variables::vr;
 use std::time::Instant;
 
@@ -77,7 +77,7 @@ fn main() {
             let median = per_step[REPEATS / 2];
             println!(
             "  tolerance {:e} ({}), step {:e} s: {} steps, {:.3} us per step (set + doStep + get; min {:.3}, max {:.3}), real-time factor {:.1}, peak force of the last cycle {:.1} N",
-            tolerance.unwrap_or(DEFAULT_TOLERANCE),
+            tolerance.unwrap_or(DEFAULT_FMU_TOLERANCE),
             label,
             h,
             n,

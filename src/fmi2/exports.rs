@@ -436,7 +436,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 /// Tolerance (the integrator's relative tolerance, default
-/// [`crate::model_description::DEFAULT_TOLERANCE`]), start time and stop time (checked by every
+/// [`crate::fmi2::DEFAULT_FMU_TOLERANCE`]), start time and stop time (checked by every
 /// step). Only in `instantiated`.
 ///
 /// # Safety

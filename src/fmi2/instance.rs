@@ -39,7 +39,6 @@ use super::types::{fmi2Boolean, fmi2False, fmi2Status, fmi2True};
 use crate::model::tensioner::Z;
 use crate::model::validity::Validity;
 use crate::model::{chamber, BallMode, Outputs};
-use crate::model_description::DEFAULT_TOLERANCE;
 use crate::plant::Plant;
 use crate::solver::Sensitivity;
 use crate::variables::{self, vr, Causality, Params, Reading, VarType, Variable};
@@ -75,7 +74,7 @@ impl Default for Experiment {
         Experiment {
             start_time: 0.0,
             stop_time: None,
-            tolerance: DEFAULT_TOLERANCE,
+            tolerance: super::DEFAULT_FMU_TOLERANCE,
         }
     }
 }
@@ -206,7 +205,7 @@ impl Instance {
                 return Err(format!("tolerance {} is outside (0, 1)", tol))
             }
             Some(tol) => tol,
-            None => DEFAULT_TOLERANCE,
+            None => super::DEFAULT_FMU_TOLERANCE,
         };
         if !start_time.is_finite() {
             return Err(format!("startTime {} is not finite", start_time));

@@ -15,9 +15,30 @@
 //! references (the standard's `#r12#`) are not produced. Nothing is ever printed to stdout.
 
 use super::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
-use crate::model_description::LOG_CATEGORIES;
 use std::ffi::CString;
 use std::os::raw::c_char;
+
+/// The FMU's log categories (`fmi2SetDebugLogging`), name and description; [`Category`]
+/// maps the names to its flags and a test below checks that the two agree.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Mode changes, FMU state operations and check-ball seat/stop events",
+    ),
+    (
+        "logStatusWarning",
+        "Calls that return fmi2Warning, with the reason",
+    ),
+    (
+        "logStatusError",
+        "Calls that return fmi2Error: illegal call sequences, bad arguments, failed steps",
+    ),
+    (
+        "logStatusFatal",
+        "Calls that return fmi2Fatal: the instance cannot be used any more",
+    ),
+    ("logAll", "Every message of the other categories"),
+];
 
 /// A message category.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -26,6 +26,15 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
+/// Default relative tolerance of the FMU's integrator (when `fmi2SetupExperiment` defines
+/// none), and the `DefaultExperiment`'s. Looser than the rig's
+/// [`crate::rig::DEFAULT_RIG_TOLERANCE`] because a co-simulation's error is dominated by
+/// the inputs held linear over each communication step: with the baseline sine at 1e-4 s
+/// steps that is ~2e-3 of the stroke amplitude, while this tolerance keeps the force within
+/// 3e-5 of its peak of a 1e-10 run with the same inputs, at a third of the cost of 1e-6
+/// (`cargo bench --bench speed -- --co-simulation-only`; docs/solver.md).
+pub const DEFAULT_FMU_TOLERANCE: f64 = 1e-4;
+
 pub mod component;
 pub mod exports;
 pub mod fmu_state;

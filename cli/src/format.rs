@@ -116,6 +116,20 @@ impl Table {
         }
     }
 
+    /// The report of one experiment: quantity, value, unit.
+    pub fn quantities() -> Self {
+        Table::new(&[
+            ("quantity", Align::Left),
+            ("value", Align::Right),
+            ("unit", Align::Left),
+        ])
+    }
+
+    /// Appends a row of the [`Table::quantities`] shape.
+    pub fn quantity(&mut self, quantity: &str, value: String, unit: &str) {
+        self.row(vec![quantity.into(), value, unit.into()]);
+    }
+
     /// Appends a row (as many cells as columns).
     pub fn row(&mut self, cells: Vec<String>) {
         debug_assert_eq!(cells.len(), self.header.len());

@@ -2,7 +2,7 @@
 //! JSON, its record as CSV and a plot.
 
 use crate::config::{LeakdownConfig, Model};
-use crate::format::{self, sig, Align, OperatingJson, ParamsJson, Table};
+use crate::format::{self, sig, OperatingJson, ParamsJson, Table};
 use crate::output::Output;
 use crate::plot::{Figure, Legend, Mark, Panel, Series};
 use anyhow::{anyhow, Result};
@@ -66,12 +66,8 @@ pub fn table(run: &LeakdownRun) -> String {
     let r = &run.result;
     let s = &r.settings;
     let p_amb = run.model.set.params.ambient_p;
-    let mut t = Table::new(&[
-        ("quantity", Align::Left),
-        ("value", Align::Right),
-        ("unit", Align::Left),
-    ]);
-    let mut row = |q: &str, v: String, u: &str| t.row(vec![q.into(), v, u.into()]);
+    let mut t = Table::quantities();
+    let mut row = |q: &str, v: String, u: &str| t.quantity(q, v, u);
     let or_dash =
         |x: Option<f64>, scale: f64, digits| x.map_or("-".into(), |x| sig(x * scale, digits));
     row(

@@ -2,7 +2,7 @@
 //! cycle as CSV and plots.
 
 use crate::config::{Model, RecordConfig, RigConfig};
-use crate::format::{self, sig, Align, MetricsJson, OperatingJson, Pairs, ParamsJson, Table};
+use crate::format::{self, sig, MetricsJson, OperatingJson, Pairs, ParamsJson, Table};
 use crate::output::Output;
 use crate::plot::{self, Figure, Legend, Mark, Panel, Series};
 use crate::progress;
@@ -189,12 +189,8 @@ pub fn table<S>(run: &RigRun<S>) -> String {
     let r = &run.result;
     let m = &r.metrics;
     let p_amb = run.model.set.params.ambient_p;
-    let mut t = Table::new(&[
-        ("quantity", Align::Left),
-        ("value", Align::Right),
-        ("unit", Align::Left),
-    ]);
-    let mut row = |q: &str, v: String, u: &str| t.row(vec![q.into(), v, u.into()]);
+    let mut t = Table::quantities();
+    let mut row = |q: &str, v: String, u: &str| t.quantity(q, v, u);
     let range = |lo: f64, hi: f64, digits| format!("{} .. {}", sig(lo, digits), sig(hi, digits));
     row("peak damping force", sig(m.peak_force, 5), "N");
     row("minimum force", sig(m.min_force, 5), "N");

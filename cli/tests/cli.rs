@@ -789,3 +789,39 @@ fn a_record_that_does_not_close_is_repeated_with_a_warning() {
         twice
     );
 }
+
+/// `tensioner leakdown`: the JSON carries the timed result, which is Eq. (7)'s bleed-down rate
+/// (the library's tests hold the physics; this holds the command's shape), the CSV record
+/// starts at rest at the installed position and ends past the timed travel, and a bad
+/// setting is refused with its range before anything runs.
+#[test]
+fn leakdown_json_csv_and_refusal() {
+    let scratch = Scratch::new("leakdown");
+    let csv = scratch.path("record.csv");
+    let v = json(&[
+        "leakdown",
+        "--force",
+        "300",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(v["end"], "Travelled", "{}", v);
+    let rate = v["bleed_rate_m_per_s"].as_f64().unwrap();
+    let predicted = v["predicted_rate_m_per_s"].as_f64().unwrap();
+    assert!((rate / predicted - 1.0).abs() < 2e-3, "{} vs {}", rate, predicted);
+    let t = v["leakdown_time_s"].as_f64().unwrap();
+    assert!((t * rate - 1e-3).abs() < 1e-12, "{} s at {} m/s", t, rate);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(&rows[0][..3], &[0.0, 0.0, 0.0]);
+    assert!(rows.last().unwrap()[1] >= 1.1e-3, "{:?}", rows.last());
+
+    let o = run(&["leakdown", "--mass", "-1"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("mass (kg) = -1 is outside (0, 1e3]"), "{}", stderr(&o));
+}

@@ -809,7 +809,12 @@ fn leakdown_json_csv_and_refusal() {
     assert_eq!(v["end"], "Travelled", "{}", v);
     let rate = v["bleed_rate_m_per_s"].as_f64().unwrap();
     let predicted = v["predicted_rate_m_per_s"].as_f64().unwrap();
-    assert!((rate / predicted - 1.0).abs() < 2e-3, "{} vs {}", rate, predicted);
+    assert!(
+        (rate / predicted - 1.0).abs() < 2e-3,
+        "{} vs {}",
+        rate,
+        predicted
+    );
     let t = v["leakdown_time_s"].as_f64().unwrap();
     assert!((t * rate - 1e-3).abs() < 1e-12, "{} s at {} m/s", t, rate);
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -823,5 +828,9 @@ fn leakdown_json_csv_and_refusal() {
 
     let o = run(&["leakdown", "--mass", "-1"]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("mass (kg) = -1 is outside (0, 1e3]"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("mass (kg) = -1 is outside (0, 1e3]"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -2,7 +2,7 @@
 <fmiModelDescription
     fmiVersion="2.0"
     modelName="HydraulicTensioner"
-    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0008}"
+    guid="{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0009}"
     description="Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out"
     version="0.1.0"
     generationTool="hydraulic-tensioner 0.1.0 (src/model_description.rs)"
@@ -361,6 +361,12 @@
     </ScalarVariable>
     <ScalarVariable name="der(chamber.freeAir)" valueReference="214" description="d chamber.freeAir / dt: release and absorption of dissolved air, and refill with supply oil" causality="local" variability="continuous" initial="calculated">
       <Real unit="1/s" derivative="76"/>
+    </ScalarVariable>
+    <ScalarVariable name="checkValve.seatIndicator" valueReference="221" description="Model Exchange event indicator 0, the seat&apos;s surface: in flight the ball&apos;s lift in m (an impact when it reaches 0), on the seat minus the opening force in N (lift-off when it turns negative), on the stop checkValve.xMax" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="checkValve.stopIndicator" valueReference="222" description="Model Exchange event indicator 1, the stop&apos;s surface: in flight checkValve.xMax minus the lift in m (an impact at 0), on the stop the force holding the ball there in N (release when negative), on the seat checkValve.xMax" causality="local" variability="continuous" initial="calculated">
+      <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -300,11 +300,12 @@ pub fn model_description_xml() -> String {
     }
     w.close("Derivatives");
     // Every calculated output, state and derivative (FMI 2.0.4, 2.2.8), on all knowns
-    // (module docs).
+    // (module docs); not the event indicators, locals that are neither.
     w.open("InitialUnknowns", &[]);
-    for (index, v) in indexed()
-        .filter(|(_, v)| v.causality == Causality::Output || v.causality == Causality::Local)
-    {
+    for (index, v) in indexed().filter(|(_, v)| {
+        v.causality == Causality::Output
+            || matches!(v.reading, Some(Reading::State(_) | Reading::Derivative(_)))
+    }) {
         w.empty("Unknown", &[("index", index.to_string())]);
         w.trailing_comment(v.name);
     }
@@ -346,10 +347,16 @@ fn scalar_variable(w: &mut XmlWriter, v: &Variable) {
     };
     match v.ty {
         VarType::Real => {
-            let u = unit_by_name(v.unit)
-                .unwrap_or_else(|| panic!("{}: unit {:?} is not in UNITS", v.name, v.unit));
-            let mut attrs = vec![("unit", u.name.into())];
-            if let Some(d) = v.display_unit {
+            let mut attrs = Vec::new();
+            // A Real without a unit (the event indicators: a length or a force by mode).
+            let u = (!v.unit.is_empty()).then(|| {
+                unit_by_name(v.unit)
+                    .unwrap_or_else(|| panic!("{}: unit {:?} is not in UNITS", v.name, v.unit))
+            });
+            if let Some(u) = u {
+                attrs.push(("unit", u.name.into()));
+            }
+            if let (Some(d), Some(u)) = (v.display_unit, u) {
                 assert!(
                     u.display.iter().any(|x| x.name == d),
                     "{}: display unit {:?} is not defined for {:?}",
@@ -561,7 +568,9 @@ mod tests {
 
     #[test]
     fn every_unit_and_display_unit_of_the_table_is_defined() {
-        for v in variables::all().filter(|v| v.ty == VarType::Real) {
+        // Only the event indicators are Reals without a unit (a length or a force by mode).
+        let unitless = |v: &Variable| matches!(v.reading, Some(Reading::Indicator(_)));
+        for v in variables::all().filter(|v| v.ty == VarType::Real && !unitless(v)) {
             let u = unit_by_name(v.unit)
                 .unwrap_or_else(|| panic!("{}: unit {:?} missing from UNITS", v.name, v.unit));
             if let Some(d) = v.display_unit {
@@ -573,8 +582,9 @@ mod tests {
                 );
             }
         }
-        for v in variables::all().filter(|v| v.ty == VarType::Boolean) {
-            assert_eq!(v.unit, "", "{}: a Boolean has no unit", v.name);
+        for v in variables::all().filter(|v| v.ty == VarType::Boolean || unitless(v)) {
+            assert_eq!(v.unit, "", "{}: a Boolean or an indicator has no unit", v.name);
+            assert_eq!(v.display_unit, None, "{}", v.name);
         }
     }
 
@@ -625,6 +635,7 @@ mod tests {
         initial.extend(
             indexed()
                 .filter(|(_, v)| v.causality == Causality::Local)
+                .filter(|(_, v)| !matches!(v.reading, Some(Reading::Indicator(_))))
                 .map(|(i, _)| i),
         );
         let derivatives: Vec<usize> = indexed()

@@ -141,6 +141,9 @@ pub enum Reading {
     State(usize),
     /// The time derivative of component `i` of the state vector.
     Derivative(usize),
+    /// Model Exchange's event indicator `k` (`fmi2GetEventIndicators`' element `k`; FMI 3.0
+    /// names each indicator by a variable: `ModelStructure/EventIndicator`).
+    Indicator(usize),
 }
 
 /// Declares the parameters once: the [`Params`] struct, its defaults, get/set by value
@@ -409,6 +412,13 @@ pub mod vr {
     pub const DER_BALL_V: u32 = 213;
     /// `der(chamber.freeAir)`.
     pub const DER_CHAMBER_FREE_AIR: u32 = 214;
+    /// `checkValve.seatIndicator` (Model Exchange's event indicator 0).
+    pub const SEAT_INDICATOR: u32 = 221;
+    /// `checkValve.stopIndicator` (Model Exchange's event indicator 1).
+    pub const STOP_INDICATOR: u32 = 222;
+    /// FMI 3.0's independent variable `time` (FMI 2.0 declares none; not in the table's
+    /// lists, since it is neither a parameter, an input, an output nor a model quantity).
+    pub const TIME: u32 = 0;
 }
 
 // One argument per column of the table row: a struct literal would only repeat the names.
@@ -590,6 +600,12 @@ pub const LOCALS: &[Variable] = &[
         "d checkValve.ball.v / dt: the ball's force balance of Eq. (2) over its mass"),
     local("der(chamber.freeAir)", vr::DER_CHAMBER_FREE_AIR, "1/s", Reading::Derivative(3),
         "d chamber.freeAir / dt: release and absorption of dissolved air, and refill with supply oil"),
+    // No unit: an indicator is a length in flight and a force at a contact; its sign is what
+    // counts (src/fmi2/model_exchange.rs).
+    local("checkValve.seatIndicator", vr::SEAT_INDICATOR, "", Reading::Indicator(0),
+        "Model Exchange event indicator 0, the seat's surface: in flight the ball's lift in m (an impact when it reaches 0), on the seat minus the opening force in N (lift-off when it turns negative), on the stop checkValve.xMax"),
+    local("checkValve.stopIndicator", vr::STOP_INDICATOR, "", Reading::Indicator(1),
+        "Model Exchange event indicator 1, the stop's surface: in flight checkValve.xMax minus the lift in m (an impact at 0), on the stop the force holding the ball there in N (release when negative), on the seat checkValve.xMax"),
 ];
 
 /// The outputs that describe the last communication step rather than the current time: the
@@ -746,4 +762,4 @@ pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 /// unit in this table changes, so that importers holding an old description are refused;
 /// `tests/variable_table.rs` pins it to the table's structure and fails when one changes
 /// without the other.
-pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0008}";
+pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0009}";

@@ -376,7 +376,9 @@ impl Instance {
                 match reading {
                     Reading::Now(q) => self.outputs()?.get(q),
                     Reading::LastStep => self.last_step_output(r)?,
-                    Reading::State(_) | Reading::Derivative(_) => return Err(unknown(r)),
+                    Reading::State(_) | Reading::Derivative(_) | Reading::Indicator(_) => {
+                        return Err(unknown(r))
+                    }
                 }
             } else if let Some(var) = variables::LOCALS.iter().find(|v| v.vr == r) {
                 self.local(var)?

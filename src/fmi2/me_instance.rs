@@ -24,6 +24,9 @@ impl Instance {
             Some(Reading::Derivative(i)) => {
                 self.with_model(|m, params, inputs| Ok(m.derivatives(params, inputs)?[i]))
             }
+            Some(Reading::Indicator(k)) => {
+                self.with_model(|m, params, inputs| Ok(m.indicators(params, inputs)?[k]))
+            }
             _ => Err(unknown(var.vr)),
         }
     }
@@ -46,6 +49,7 @@ impl Instance {
         match var.reading {
             Some(Reading::State(i)) => Ok(m.states()[i]),
             Some(Reading::Derivative(i)) => Ok(m.derivatives(&core.params, &core.inputs)?[i]),
+            Some(Reading::Indicator(k)) => Ok(m.indicators(&core.params, &core.inputs)?[k]),
             _ => Err(unknown(var.vr)),
         }
     }

@@ -15,6 +15,7 @@
 
 pub mod bench;
 pub mod fmi2;
+pub mod fmi3;
 pub mod force_driven;
 pub mod leakdown;
 pub mod model;

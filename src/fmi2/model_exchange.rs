@@ -324,9 +324,16 @@ impl MeModel {
         let mut info = EventInfo::default();
         if let Some(k) = self.due() {
             let i = self.event_of(k).unwrap_or(0);
-            let before = self.y;
+            let before = (self.y, self.system.mode);
             self.system.apply_event(i, t, &mut self.y);
-            info.values_of_continuous_states_changed = self.y != before;
+            // A mode switch that moves no state (lift-off, leaving the stop) still changes
+            // the right-hand side discontinuously: it is reported as a change so that the
+            // host restarts its integrator. A multistep integrator that is not restarted
+            // (fmusim's CVODE restarts only on this flag) extrapolates its steps on the
+            // seat, x = 0, past a lift-off: indicator 0 reads zero on both sides of the
+            // event and CVODE stops ("Root found at and very near t").
+            info.values_of_continuous_states_changed =
+                self.y != before.0 || self.system.mode != before.1;
             self.arm();
             info.new_discrete_states_needed = self.due().is_some();
         }
@@ -657,6 +664,28 @@ mod tests {
         // Now at x = 0 moving up: indicator 0 is zero but not armed, nothing is due.
         let again = m.new_discrete_states(&params, &inputs, 0.0).unwrap();
         assert_eq!(again, EventInfo::default());
+    }
+
+    /// A lift-off moves no state but switches the right-hand side: it is reported as a
+    /// change of the states, so that the host restarts its integrator.
+    #[test]
+    fn lift_off_is_reported_as_a_change_of_the_states() {
+        let params = Params::default();
+        let inputs = Inputs::start();
+        let mut m = MeModel::new(&params, &inputs).unwrap();
+        m.system.mode = BallMode::Seated;
+        let mut y = *m.states();
+        y[1] = 0.0;
+        y[2] = 0.0;
+        // The chamber at half the supply pressure (the state is its logarithm): the ball
+        // is pushed open.
+        y[0] += 0.5f64.ln();
+        m.set_states(y.as_slice()).unwrap();
+        assert!(m.indicators(&params, &inputs).unwrap()[0] < 0.0);
+        let info = m.new_discrete_states(&params, &inputs, 0.0).unwrap();
+        assert_eq!(m.ball_mode(), BallMode::Free);
+        assert_eq!(m.states(), &y, "lift-off moves no state");
+        assert!(info.values_of_continuous_states_changed);
     }
 
     #[test]

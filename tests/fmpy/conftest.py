@@ -1,7 +1,8 @@
 """Fixtures of the FMPy harness: the FMU under test, the `tensioner` CLI as the reference,
 and the sinusoidal experiment driven through fmpy.simulate_fmu.
 
-The FMU is target/fmu/HydraulicTensioner.fmu (override: HYDRAULIC_TENSIONER_FMU), packed by
+The FMU is target/fmu/HydraulicTensioner.fmu (override: HYDRAULIC_TENSIONER_FMU), the FMI 3.0
+one target/fmu/HydraulicTensioner-fmi3.fmu (HYDRAULIC_TENSIONER_FMU3), both packed by
 `cargo run -p fmu-pack`. The reference peak force is `tensioner rig --json` (override the
 binary: TENSIONER_BIN), which runs the same library's rig without any FMI in between.
 """
@@ -30,13 +31,25 @@ def _target_dir() -> Path:
     return Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 
 
+def _packed_fmu(variable: str, file_name: str) -> str:
+    """The archive named by env `variable`, default target/fmu/`file_name`; a missing file
+    fails the test (never a skip: CI must not pass on an FMU it did not test)."""
+    path = Path(os.environ.get(variable, ROOT / "target" / "fmu" / file_name))
+    if not path.is_file():
+        pytest.fail(f"{path} not found: run `cargo run -p fmu-pack` first (or set {variable})")
+    return str(path)
+
+
 @pytest.fixture(scope="session")
 def fmu() -> str:
-    path = Path(os.environ.get("HYDRAULIC_TENSIONER_FMU",
-                               ROOT / "target" / "fmu" / "HydraulicTensioner.fmu"))
-    if not path.is_file():
-        pytest.fail(f"{path} not found: run `cargo run -p fmu-pack` first")
-    return str(path)
+    """The FMI 2.0 FMU (HYDRAULIC_TENSIONER_FMU)."""
+    return _packed_fmu("HYDRAULIC_TENSIONER_FMU", "HydraulicTensioner.fmu")
+
+
+@pytest.fixture(scope="session")
+def fmu3() -> str:
+    """The FMI 3.0 FMU (HYDRAULIC_TENSIONER_FMU3)."""
+    return _packed_fmu("HYDRAULIC_TENSIONER_FMU3", "HydraulicTensioner-fmi3.fmu")
 
 
 @pytest.fixture(scope="session")

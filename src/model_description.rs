@@ -583,7 +583,11 @@ mod tests {
             }
         }
         for v in variables::all().filter(|v| v.ty == VarType::Boolean || unitless(v)) {
-            assert_eq!(v.unit, "", "{}: a Boolean or an indicator has no unit", v.name);
+            assert_eq!(
+                v.unit, "",
+                "{}: a Boolean or an indicator has no unit",
+                v.name
+            );
             assert_eq!(v.display_unit, None, "{}", v.name);
         }
     }

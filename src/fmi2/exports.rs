@@ -100,13 +100,13 @@ pub const EXPORTED_FUNCTIONS: &[&str] = &[
     "fmi2CompletedIntegratorStep",
 ];
 
-pub(super) type Outcome = Result<fmi2Status, String>;
+pub(crate) type Outcome = Result<fmi2Status, String>;
 
-pub(super) fn ok(result: Result<(), String>) -> Outcome {
+pub(crate) fn ok(result: Result<(), String>) -> Outcome {
     result.map(|()| fmi2Status::fmi2OK)
 }
 
-fn panic_message(payload: &(dyn Any + Send)) -> &str {
+pub(crate) fn panic_message(payload: &(dyn Any + Send)) -> &str {
     if let Some(s) = payload.downcast_ref::<&str>() {
         s
     } else if let Some(s) = payload.downcast_ref::<String>() {
@@ -118,7 +118,7 @@ fn panic_message(payload: &(dyn Any + Send)) -> &str {
 
 /// Runs `body` on the instance behind `c` if `api` may be called in its state; see the
 /// module docs for everything it takes care of.
-pub(super) fn guard<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
+pub(crate) fn guard<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
 where
     F: FnOnce(&mut Instance) -> Outcome,
 {
@@ -126,7 +126,7 @@ where
 }
 
 /// [`guard`] for the functions that also need the instance's FMU states.
-pub(super) fn guard_component<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
+pub(crate) fn guard_component<F>(c: fmi2Component, api: Api, body: F) -> fmi2Status
 where
     F: FnOnce(&mut Component) -> Outcome,
 {
@@ -139,10 +139,11 @@ where
     let result = catch_unwind(AssertUnwindSafe(|| {
         let now = component.instance.state();
         if !now.is_in(api.mask) {
+            let standard = component.instance.logger.standard();
             return Err(format!(
                 "Illegal call sequence. The instance is in state {}; allowed in: {}.",
-                now.name(),
-                state::mask_names(api.mask)
+                now.name_in(standard),
+                state::mask_names_in(api.mask, standard)
             ));
         }
         body(&mut *component)
@@ -176,7 +177,7 @@ where
 ///
 /// # Safety
 /// A non-NULL `ptr` must be valid for `n` reads for as long as the slice is used.
-pub(super) unsafe fn slice<'a, T>(
+pub(crate) unsafe fn slice<'a, T>(
     ptr: *const T,
     n: size_t,
     what: &'static str,
@@ -199,7 +200,7 @@ pub(super) unsafe fn slice<'a, T>(
 ///
 /// # Safety
 /// A non-NULL `ptr` must be valid for `n` writes, and not aliased, while the slice is used.
-pub(super) unsafe fn slice_mut<'a, T>(
+pub(crate) unsafe fn slice_mut<'a, T>(
     ptr: *mut T,
     n: size_t,
     what: &'static str,
@@ -223,7 +224,7 @@ pub(super) unsafe fn slice_mut<'a, T>(
 ///
 /// # Safety
 /// A non-NULL `ptr` must be valid for writes while the reference is used.
-pub(super) unsafe fn out<'a, T>(ptr: *mut T, what: &'static str) -> Result<&'a mut T, String> {
+pub(crate) unsafe fn out<'a, T>(ptr: *mut T, what: &'static str) -> Result<&'a mut T, String> {
     // SAFETY: `as_mut` checks for NULL; a non-NULL `ptr` is aligned and valid for writes
     // while the reference is used (the caller's contract).
     unsafe { ptr.as_mut() }.ok_or_else(|| format!("{} is NULL", what))
@@ -233,7 +234,7 @@ pub(super) unsafe fn out<'a, T>(ptr: *mut T, what: &'static str) -> Result<&'a m
 ///
 /// # Safety
 /// A non-NULL `ptr` must be NUL-terminated and stay valid while the reference is used.
-unsafe fn c_str<'a>(ptr: fmi2String, what: &'static str) -> Result<&'a str, String> {
+pub(crate) unsafe fn c_str<'a>(ptr: fmi2String, what: &'static str) -> Result<&'a str, String> {
     if ptr.is_null() {
         return Err(format!("{} is NULL", what));
     }
@@ -318,25 +319,11 @@ unsafe fn instantiate(
             ))
         }
     };
-    if fmuGUID.is_null() {
-        return Err(format!("expected GUID {} but was NULL", GUID));
-    }
-    // SAFETY: not NULL, so NUL-terminated (the caller's contract).
-    let guid = unsafe { CStr::from_ptr(fmuGUID) };
-    if guid.to_bytes() != GUID.as_bytes() {
-        return Err(format!(
-            "expected GUID {} but was {}",
-            GUID,
-            guid.to_string_lossy()
-        ));
-    }
+    // SAFETY: NULL or NUL-terminated (the caller's contract).
+    unsafe { check_token(fmuGUID, "GUID") }?;
     // Resources are not read: any location, or none, will do.
-    let location = if fmuResourceLocation.is_null() {
-        "NULL".into()
-    } else {
-        // SAFETY: not NULL, so NUL-terminated (the caller's contract).
-        unsafe { CStr::from_ptr(fmuResourceLocation) }.to_string_lossy()
-    };
+    // SAFETY: as above.
+    let location = unsafe { location_text(fmuResourceLocation) };
     logger.event(|| format!("instantiated (resource location {} not needed)", location));
     Ok(Box::new(Component::with_interface(logger, interface)))
 }
@@ -347,6 +334,82 @@ enum NotInstantiated {
     Refused(String),
     /// Already logged (a caught panic, reported as `fmi2Fatal`): nothing more to say.
     Logged,
+}
+
+/// The common end of `fmi2Instantiate` and FMI 3.0's instantiate functions (`function`):
+/// unless `checked` refused the arguments, `make` builds the component under
+/// `catch_unwind`; a refusal is logged as `fmi2Error`, a panic as `fmi2Fatal`, and both give
+/// NULL.
+pub(crate) fn create<F>(
+    logger: Logger,
+    function: &str,
+    checked: Result<(), String>,
+    make: F,
+) -> fmi2Component
+where
+    F: FnOnce(Logger) -> Result<Box<Component>, String>,
+{
+    let backup = logger.clone();
+    let result = checked.map_err(NotInstantiated::Refused).and_then(|()| {
+        catch_unwind(AssertUnwindSafe(|| {
+            make(logger).map_err(NotInstantiated::Refused)
+        }))
+        .unwrap_or_else(|payload| {
+            backup.status(
+                fmi2Status::fmi2Fatal,
+                &format!(
+                    "{}: internal error (panic: {})",
+                    function,
+                    panic_message(&*payload)
+                ),
+            );
+            Err(NotInstantiated::Logged)
+        })
+    });
+    match result {
+        Ok(component) => component.into_raw(),
+        Err(NotInstantiated::Refused(reason)) => {
+            backup.status(fmi2Status::fmi2Error, &format!("{}: {}", function, reason));
+            ptr::null_mut()
+        }
+        Err(NotInstantiated::Logged) => ptr::null_mut(),
+    }
+}
+
+/// Checks the `what` argument (`fmuGUID`, `instantiationToken`) against [`GUID`].
+///
+/// # Safety
+/// `token` must be NULL or NUL-terminated.
+pub(crate) unsafe fn check_token(token: *const c_char, what: &str) -> Result<(), String> {
+    if token.is_null() {
+        return Err(format!("expected {} {} but was NULL", what, GUID));
+    }
+    // SAFETY: not NULL, so NUL-terminated (the caller's contract).
+    let given = unsafe { CStr::from_ptr(token) };
+    if given.to_bytes() != GUID.as_bytes() {
+        return Err(format!(
+            "expected {} {} but was {}",
+            what,
+            GUID,
+            given.to_string_lossy()
+        ));
+    }
+    Ok(())
+}
+
+/// The resource location or path argument, for the log (resources are not read).
+///
+/// # Safety
+/// `location` must be NULL or NUL-terminated.
+pub(crate) unsafe fn location_text(location: *const c_char) -> String {
+    if location.is_null() {
+        "NULL".into()
+    } else {
+        // SAFETY: not NULL, so NUL-terminated (the caller's contract).
+        unsafe { CStr::from_ptr(location) }
+            .to_string_lossy()
+            .into_owned()
+    }
 }
 
 /// Creates an instance: checks the type (model exchange or co-simulation), the GUID and the callbacks
@@ -388,36 +451,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         } else {
             Ok(())
         };
-        let backup = logger.clone();
-        let result = checked.map_err(NotInstantiated::Refused).and_then(|()| {
-            catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: the GUID and the resource location are NULL or NUL-terminated
-                // (module docs).
-                unsafe { instantiate(logger, fmuType, fmuGUID, fmuResourceLocation) }
-                    .map_err(NotInstantiated::Refused)
-            }))
-            .unwrap_or_else(|payload| {
-                backup.status(
-                    fmi2Status::fmi2Fatal,
-                    &format!(
-                        "fmi2Instantiate: internal error (panic: {})",
-                        panic_message(&*payload)
-                    ),
-                );
-                Err(NotInstantiated::Logged)
-            })
-        });
-        match result {
-            Ok(component) => component.into_raw(),
-            Err(NotInstantiated::Refused(reason)) => {
-                backup.status(
-                    fmi2Status::fmi2Error,
-                    &format!("fmi2Instantiate: {}", reason),
-                );
-                ptr::null_mut()
-            }
-            Err(NotInstantiated::Logged) => ptr::null_mut(),
-        }
+        create(logger, "fmi2Instantiate", checked, |logger| {
+            // SAFETY: the GUID and the resource location are NULL or NUL-terminated (module
+            // docs).
+            unsafe { instantiate(logger, fmuType, fmuGUID, fmuResourceLocation) }
+        })
     }))
     .unwrap_or(ptr::null_mut())
 }
@@ -685,19 +723,23 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     guard_component(c, state::GET_FMU_STATE, |comp| {
-        comp.instance.require_co_simulation()?;
         // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
-        let slot = unsafe { out(FMUstate, "FMUstate") }?;
-        let i = &comp.instance;
-        if slot.is_null() {
-            *slot = comp.states.insert(FmuState::new(i.core.clone()));
-        } else {
-            comp.states.get_mut(*slot)?.core.clone_from(&i.core);
-        }
-        i.logger
-            .event(|| format!("FMU state saved at t = {} s", i.core.time));
-        Ok(fmi2Status::fmi2OK)
+        save_state(comp, unsafe { out(FMUstate, "FMUstate") }?)
     })
+}
+
+/// `fmi2GetFMUstate` / `fmi3GetFMUState` into `*slot` (NULL: a new state).
+pub(crate) fn save_state(comp: &mut Component, slot: &mut fmi2FMUstate) -> Outcome {
+    comp.instance.require_co_simulation()?;
+    let i = &comp.instance;
+    if slot.is_null() {
+        *slot = comp.states.insert(FmuState::new(i.core.clone()));
+    } else {
+        comp.states.get_mut(*slot)?.core.clone_from(&i.core);
+    }
+    i.logger
+        .event(|| format!("FMU state saved at t = {} s", i.core.time));
+    Ok(fmi2Status::fmi2OK)
 }
 
 /// Restores a live state of this instance (also the way out of `stepFailed`).
@@ -707,18 +749,23 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     guard_component(c, state::SET_FMU_STATE, |comp| {
-        comp.instance.require_co_simulation()?;
-        let i = &mut comp.instance;
-        i.core.clone_from(&comp.states.get(FMUstate)?.core);
-        i.logger.event(|| {
-            format!(
-                "FMU state restored: t = {} s, state {}",
-                i.core.time,
-                i.core.state.name()
-            )
-        });
-        Ok(fmi2Status::fmi2OK)
+        restore_state(comp, FMUstate)
     })
+}
+
+/// `fmi2SetFMUstate` / `fmi3SetFMUState`.
+pub(crate) fn restore_state(comp: &mut Component, handle: fmi2FMUstate) -> Outcome {
+    comp.instance.require_co_simulation()?;
+    let i = &mut comp.instance;
+    i.core.clone_from(&comp.states.get(handle)?.core);
+    i.logger.event(|| {
+        format!(
+            "FMU state restored: t = {} s, state {}",
+            i.core.time,
+            i.core.state.name_in(i.logger.standard())
+        )
+    });
+    Ok(fmi2Status::fmi2OK)
 }
 
 /// Frees a live state of this instance and sets `*FMUstate` to NULL (already NULL: nothing
@@ -733,14 +780,19 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 ) -> fmi2Status {
     guard_component(c, state::FREE_FMU_STATE, |comp| {
         // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
-        let slot = unsafe { out(FMUstate, "FMUstate") }?;
-        if slot.is_null() {
-            return Ok(fmi2Status::fmi2OK);
-        }
-        comp.states.free(*slot)?;
-        *slot = ptr::null_mut();
-        Ok(fmi2Status::fmi2OK)
+        free_state(comp, unsafe { out(FMUstate, "FMUstate") }?)
     })
+}
+
+/// `fmi2FreeFMUstate` / `fmi3FreeFMUState` of `*slot` (NULL: nothing to do), which becomes
+/// NULL.
+pub(crate) fn free_state(comp: &mut Component, slot: &mut fmi2FMUstate) -> Outcome {
+    if slot.is_null() {
+        return Ok(fmi2Status::fmi2OK);
+    }
+    comp.states.free(*slot)?;
+    *slot = ptr::null_mut();
+    Ok(fmi2Status::fmi2OK)
 }
 
 /// Bytes `fmi2SerializeFMUstate` will write for this state.
@@ -774,20 +826,30 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: size_t,
 ) -> fmi2Status {
     guard_component(c, state::SERIALIZE_FMU_STATE, |comp| {
-        let bytes = fmu_state::serialize(comp.states.get(FMUstate)?)?;
-        if size != bytes.len() {
-            return Err(format!(
-                "size {} differs from the {} bytes fmi2SerializedFMUstateSize gives",
-                size,
-                bytes.len()
-            ));
-        }
         // SAFETY: `serializedState` is NULL or `size` writable bytes, not aliased (module
         // docs).
         let buffer = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
-        buffer.copy_from_slice(&bytes);
-        Ok(fmi2Status::fmi2OK)
+        serialize_state(comp, FMUstate, buffer)
     })
+}
+
+/// `fmi2SerializeFMUstate` / `fmi3SerializeFMUState` of `handle` into `buffer`, which must
+/// have the size the size function gave.
+pub(crate) fn serialize_state(
+    comp: &mut Component,
+    handle: fmi2FMUstate,
+    buffer: &mut [u8],
+) -> Outcome {
+    let bytes = fmu_state::serialize(comp.states.get(handle)?)?;
+    if buffer.len() != bytes.len() {
+        return Err(format!(
+            "size {} differs from the {} bytes fmi2SerializedFMUstateSize gives",
+            buffer.len(),
+            bytes.len()
+        ));
+    }
+    buffer.copy_from_slice(&bytes);
+    Ok(fmi2Status::fmi2OK)
 }
 
 /// Reads bytes written by `fmi2SerializeFMUstate` (by any instance) into a new FMU state of
@@ -804,15 +866,25 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     guard_component(c, state::DESERIALIZE_FMU_STATE, |comp| {
-        comp.instance.require_co_simulation()?;
         // SAFETY: `FMUstate` is NULL or a valid, unaliased out pointer (module docs).
         let slot = unsafe { out(FMUstate, "FMUstate") }?;
         // SAFETY: `serializedState` is NULL or `size` readable bytes (module docs).
         let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
-        let state = fmu_state::deserialize(bytes)?;
-        *slot = comp.states.insert(state);
-        Ok(fmi2Status::fmi2OK)
+        deserialize_state(comp, bytes, slot)
     })
+}
+
+/// `fmi2DeSerializeFMUstate` / `fmi3DeserializeFMUState`: `bytes` into a new state of this
+/// instance, in `*slot`.
+pub(crate) fn deserialize_state(
+    comp: &mut Component,
+    bytes: &[u8],
+    slot: &mut fmi2FMUstate,
+) -> Outcome {
+    comp.instance.require_co_simulation()?;
+    let state = fmu_state::deserialize(bytes)?;
+    *slot = comp.states.insert(state);
+    Ok(fmi2Status::fmi2OK)
 }
 
 /// Not provided (`providesDirectionalDerivative="false"`): `fmi2Error`.

@@ -13,8 +13,15 @@
 //! The text is always passed as the argument of a `"%s"` format, never as the format itself:
 //! a `%` in a variable name or a path must not be read by the importer's printf. `#` value
 //! references (the standard's `#r12#`) are not produced. Nothing is ever printed to stdout.
+//!
+//! The same logger serves FMI 3.0 instances ([`crate::fmi3`]): there the callback is
+//! `fmi3LogMessageCallback` (no instance name, no format), and the messages of the shared
+//! instance code, which name FMI 2.0 functions, are worded in FMI 3.0's names
+//! ([`fmi3_wording`]).
 
 use super::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use crate::fmi3::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
+use std::borrow::Cow;
 use std::ffi::CString;
 use std::os::raw::c_char;
 
@@ -93,13 +100,54 @@ fn flags_of(name: &str) -> Option<u32> {
     })
 }
 
+/// The FMI standard an instance was instantiated through.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standard {
+    /// `fmi2Instantiate`.
+    Fmi2,
+    /// `fmi3InstantiateCoSimulation` / `fmi3InstantiateModelExchange`.
+    Fmi3,
+}
+
+/// The importer's callback, of either standard.
+#[derive(Clone, Copy, Debug)]
+enum Sink {
+    Fmi2(fmi2CallbackLogger, fmi2ComponentEnvironment),
+    Fmi3(fmi3LogMessageCallback, fmi3InstanceEnvironment),
+}
+
 /// The importer's logger with the instance name and the enabled categories.
 #[derive(Clone, Debug)]
 pub struct Logger {
-    callback: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
+    sink: Sink,
     instance_name: CString,
     enabled: u32,
+}
+
+/// FMI 2.0 function names in the shared instance code's messages, and their FMI 3.0
+/// counterparts where the name is not the same with `fmi3` in front.
+const FMI3_NAMES: &[(&str, &str)] = &[
+    ("fmi2GetReal", "fmi3GetFloat64"),
+    ("fmi2SetReal", "fmi3SetFloat64"),
+    ("fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"),
+    ("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"),
+    ("fmi2CoSimulation", "fmi3InstantiateCoSimulation"),
+    ("fmi2ModelExchange", "fmi3InstantiateModelExchange"),
+    ("fmi2SetupExperiment", "fmi3EnterInitializationMode"),
+    ("fmi2GetFMUstate", "fmi3GetFMUState"),
+    ("fmi2SetFMUstate", "fmi3SetFMUState"),
+];
+
+/// `message` in FMI 3.0's function names (the shared instance code speaks FMI 2.0).
+pub fn fmi3_wording(message: &str) -> Cow<'_, str> {
+    if !message.contains("fmi2") {
+        return Cow::Borrowed(message);
+    }
+    let mut text = message.to_string();
+    for (old, new) in FMI3_NAMES {
+        text = text.replace(old, new);
+    }
+    Cow::Owned(text.replace("fmi2", "fmi3"))
 }
 
 impl Logger {
@@ -112,10 +160,38 @@ impl Logger {
         logging_on: bool,
     ) -> Self {
         Logger {
-            callback,
-            environment,
+            sink: Sink::Fmi2(callback, environment),
             instance_name,
             enabled: if logging_on { ALL } else { STATUS },
+        }
+    }
+
+    /// A logger for an FMI 3.0 instance, calling `callback` (if any) with `environment`.
+    pub fn fmi3(
+        callback: fmi3LogMessageCallback,
+        environment: fmi3InstanceEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Logger {
+            sink: Sink::Fmi3(callback, environment),
+            instance_name,
+            enabled: if logging_on { ALL } else { STATUS },
+        }
+    }
+
+    /// The standard of the instance (and of its messages' wording).
+    pub fn standard(&self) -> Standard {
+        match self.sink {
+            Sink::Fmi2(..) => Standard::Fmi2,
+            Sink::Fmi3(..) => Standard::Fmi3,
+        }
+    }
+
+    fn has_callback(&self) -> bool {
+        match self.sink {
+            Sink::Fmi2(cb, _) => cb.is_some(),
+            Sink::Fmi3(cb, _) => cb.is_some(),
         }
     }
 
@@ -129,30 +205,53 @@ impl Logger {
     /// Whether a message of `category` would reach a callback (check this before formatting
     /// a debug message, so that disabled logging costs no allocation).
     pub fn enabled(&self, category: Category) -> bool {
-        self.callback.is_some() && self.enabled & category as u32 != 0
+        self.has_callback() && self.enabled & category as u32 != 0
     }
 
     /// Passes `message` to the callback, if there is one and `category` is enabled.
     pub fn log(&self, category: Category, status: fmi2Status, message: &str) {
-        let callback = match self.callback {
-            Some(cb) if self.enabled(category) => cb,
-            _ => return,
+        if !self.enabled(category) {
+            return;
+        }
+        let message = match self.sink {
+            Sink::Fmi2(..) => Cow::Borrowed(message),
+            Sink::Fmi3(..) => fmi3_wording(message),
         };
         // A NUL inside the text would cut it short: make it visible instead.
-        let text = CString::new(message)
+        let text = CString::new(message.as_bytes())
             .or_else(|_| CString::new(message.replace('\0', "\\0")))
             .unwrap_or_default();
-        // SAFETY: the callback is the importer's logger, called with valid NUL-terminated
-        // strings that outlive the call, and with a "%s" format whose one argument is `text`.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.c_name().as_ptr() as *const c_char,
-                b"%s\0".as_ptr() as *const c_char,
-                text.as_ptr(),
-            );
+        let category = category.c_name().as_ptr() as *const c_char;
+        match self.sink {
+            Sink::Fmi2(Some(callback), environment) => {
+                // SAFETY: the callback is the importer's logger, called with valid
+                // NUL-terminated strings that outlive the call, and with a "%s" format whose
+                // one argument is `text`.
+                unsafe {
+                    callback(
+                        environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category,
+                        b"%s\0".as_ptr() as *const c_char,
+                        text.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3(Some(callback), environment) => {
+                // SAFETY: the callback is the importer's `fmi3LogMessageCallback`, called with
+                // valid NUL-terminated strings that outlive the call (no format: FMI 3.0
+                // passes the message as it is).
+                unsafe {
+                    callback(
+                        environment,
+                        fmi3Status::from(status),
+                        category,
+                        text.as_ptr(),
+                    )
+                }
+            }
+            Sink::Fmi2(None, _) | Sink::Fmi3(None, _) => {}
         }
     }
 

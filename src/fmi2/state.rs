@@ -12,6 +12,8 @@
 //! `fmi2SetFMUstate`, reset or freed. `fatal` follows an internal error (a caught panic):
 //! only `fmi2FreeInstance` is allowed.
 
+use super::logging::Standard;
+
 /// Where an instance is in the FMI 2.0 co-simulation state machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum State {
@@ -40,18 +42,19 @@ pub const LIVE: u32 = ANY & !(State::Fatal as u32);
 /// States in which parameters may be set (inputs also in `stepComplete`).
 pub const BEFORE_RUN: u32 = State::Instantiated as u32 | State::InitializationMode as u32;
 /// States with a result to read.
-const READABLE: u32 = LIVE;
+pub const READABLE: u32 = LIVE;
 /// Model Exchange's running states.
 pub const ME_RUNNING: u32 = State::EventMode as u32 | State::ContinuousTimeMode as u32;
 /// States in which inputs may be set.
-const SET: u32 = BEFORE_RUN | State::StepComplete as u32 | ME_RUNNING;
+pub const SET: u32 = BEFORE_RUN | State::StepComplete as u32 | ME_RUNNING;
 /// Where Model Exchange's derivatives, indicators and states can be read (FMI 2.0.4, the
 /// table of section 3.2.3).
-const ME_READABLE: u32 = State::InitializationMode as u32 | ME_RUNNING | State::Terminated as u32;
+pub const ME_READABLE: u32 =
+    State::InitializationMode as u32 | ME_RUNNING | State::Terminated as u32;
 /// States whose snapshot is worth restoring (not after a failed step).
-const SNAPSHOT: u32 = BEFORE_RUN | State::StepComplete as u32 | State::Terminated as u32;
+pub const SNAPSHOT: u32 = BEFORE_RUN | State::StepComplete as u32 | State::Terminated as u32;
 /// States in which the status queries mean something.
-const RUNNING: u32 =
+pub const RUNNING: u32 =
     State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
 
 impl State {
@@ -79,6 +82,16 @@ impl State {
         }
     }
 
+    /// The state's name in the messages of an instance of `standard`: FMI 3.0 calls
+    /// `stepComplete` "stepMode" (and has no state after a failed step: the instance stays
+    /// there until `fmi3SetFMUState`, `fmi3Reset` or `fmi3FreeInstance`).
+    pub const fn name_in(self, standard: Standard) -> &'static str {
+        match (self, standard) {
+            (State::StepComplete, Standard::Fmi3) => "stepMode",
+            _ => self.name(),
+        }
+    }
+
     /// The state called `name` (inverse of [`State::name`]).
     pub fn from_name(name: &str) -> Option<State> {
         [
@@ -99,6 +112,11 @@ impl State {
 
 /// Names of the states in `mask`, for "allowed: ..." in messages.
 pub fn mask_names(mask: u32) -> String {
+    mask_names_in(mask, Standard::Fmi2)
+}
+
+/// [`mask_names`] in the words of `standard` ([`State::name_in`]).
+pub fn mask_names_in(mask: u32, standard: Standard) -> String {
     let names: Vec<&str> = [
         State::Instantiated,
         State::InitializationMode,
@@ -111,7 +129,7 @@ pub fn mask_names(mask: u32) -> String {
     ]
     .iter()
     .filter(|s| s.is_in(mask))
-    .map(|s| s.name())
+    .map(|s| s.name_in(standard))
     .collect();
     if names.is_empty() {
         "none".into()

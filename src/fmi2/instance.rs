@@ -432,7 +432,7 @@ impl Instance {
             None => Ok(()),
             Some(&r) => Err(match variables::by_vr(r) {
                 Some(var) => format!(
-                    "{} (value reference {}) is not an {} variable; this model has none",
+                    "{} (value reference {}) is not of type {}: this model has no variables of that type",
                     var.name, r, type_name
                 ),
                 None => unknown(r),

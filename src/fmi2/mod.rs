@@ -48,6 +48,7 @@ pub mod logging;
 pub mod me_exports;
 mod me_instance;
 pub mod model_exchange;
+mod output_derivatives;
 pub mod state;
 pub mod step;
 pub mod types;

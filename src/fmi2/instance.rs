@@ -448,7 +448,7 @@ impl Instance {
         Err(format!(
             "parameter {} can only be set before fmi2ExitInitializationMode (the instance is in state {})",
             var.name,
-            self.core.state.name()
+            self.core.state.name_in(self.logger.standard())
         ))
     }
 

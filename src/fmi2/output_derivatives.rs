@@ -1,15 +1,17 @@
 //! Time derivatives of the outputs at the current communication point, for
-//! `fmi3GetOutputDerivatives` and `fmi2GetRealOutputDerivatives` (first order,
-//! `maxOutputDerivativeOrder = 1`): what a host extrapolating the force over its next step
-//! needs.
+//! `fmi3GetOutputDerivatives` (first order, `maxOutputDerivativeOrder = 1`): what a host
+//! extrapolating the force over its next step needs. FMI 2.0's
+//! `fmi2GetRealOutputDerivatives` could answer from the same code; it is still declared not
+//! provided there (`maxOutputDerivativeOrder = 0`), so the FMI 2.0 archive's contract, and
+//! the hardening suite's model of it, stay as they were.
 //!
 //! An output is a function `y(x, s, v)` of the states and the motion inputs at an instant
 //! (the operating inputs, supply pressure and temperature, are held over a step). Its rate
 //! is the directional derivative along the trajectory, `dy/dt = y_x x' + y_s v + y_v a`,
 //! with `x'` the model's own right-hand side (the Model Exchange derivatives), the stroke
-//! moving at `plunger.v` and the velocity at the acceleration set for the coming step
-//! (`fmi2SetRealInputDerivatives`; zero otherwise, and always in FMI 3.0, which has no
-//! input derivatives). It is taken by a central difference along that direction in the
+//! moving at `plunger.v` and the velocity held (FMI 3.0 has no input derivatives; an
+//! acceleration set through FMI 2.0's `fmi2SetRealInputDerivatives` for the coming step
+//! would be used). It is taken by a central difference along that direction in the
 //! ball's current mode: the outputs are smooth functions inside a mode, so the difference
 //! has an error of order `h^2` and rounding of order `eps / h_rel` ([`RELATIVE_STEP`]),
 //! both far below the integrator's tolerance (a unit test checks it against the analytic

@@ -34,14 +34,13 @@ use super::types::{
     fmi3Binary, fmi3Boolean, fmi3Byte, fmi3Clock, fmi3ClockUpdateCallback, fmi3DependencyKind,
     fmi3FMUState, fmi3Float32, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment, fmi3Int16,
     fmi3Int32, fmi3Int64, fmi3Int8, fmi3IntermediateUpdateCallback, fmi3IntervalQualifier,
-    fmi3LogMessageCallback, fmi3PreemptionCallback, fmi3Status, fmi3String, fmi3UInt16,
-    fmi3UInt32, fmi3UInt64, fmi3UInt8, fmi3ValueReference,
+    fmi3LogMessageCallback, fmi3PreemptionCallback, fmi3Status, fmi3String, fmi3UInt16, fmi3UInt32,
+    fmi3UInt64, fmi3UInt8, fmi3ValueReference,
 };
 use crate::fmi2::component::Component;
 use crate::fmi2::exports::{
     c_str, check_token, create, deserialize_state, free_state, guard, guard_component,
-    location_text, ok, out, restore_state, save_state, serialize_state, slice, slice_mut,
-    Outcome,
+    location_text, ok, out, restore_state, save_state, serialize_state, slice, slice_mut, Outcome,
 };
 use crate::fmi2::instance::{Instance, Interface};
 use crate::fmi2::logging::Logger;
@@ -434,7 +433,11 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> f
 /// See the module docs.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    run(instance, api::ENTER_EVENT_MODE, |i| ok(i.enter_event_mode()))
+    run(
+        instance,
+        api::ENTER_EVENT_MODE,
+        |i| ok(i.enter_event_mode()),
+    )
 }
 
 /// To `terminated`; values stay readable.

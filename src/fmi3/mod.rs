@@ -42,3 +42,6 @@ pub const MODEL_EXCHANGE_FMU_STATES: bool = false;
 pub const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = true;
 /// `fmi3GetVersion`.
 pub const VERSION: &str = "3.0";
+
+#[cfg(test)]
+mod tests;

@@ -27,7 +27,8 @@ RUNS = {
     "me-euler": (["--interface-type", "me", "--solver", "euler"], 2e-6),
 }
 
-# Largest |F3 - F2| over the run, relative to the peak force.
+# Largest |F3 - F2| over the run, relative to the peak force: measured 0 (bit for bit) in all
+# three; the bound admits rounding only.
 FMI3_VS_FMI2 = 1e-12
 # |peak - rig peak| / rig peak, measured for both FMUs (the same numbers, FMI 2.0 and 3.0):
 # - cs +3.4e-5 (the FMU's own integrator at its default tolerance, the peak sampled at 1e-5 s

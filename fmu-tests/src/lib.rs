@@ -1,13 +1,15 @@
 //! Helpers for the integration tests that import the packed FMU through rust-fmi (the `fmi`
 //! crate), the way a Rust co-simulation host would.
 //!
-//! The FMU under test is `target/fmu/HydraulicTensioner.fmu` (or `$HYDRAULIC_TENSIONER_FMU`).
+//! The FMU under test is `target/fmu/HydraulicTensioner.fmu` (or `$HYDRAULIC_TENSIONER_FMU`),
+//! the FMI 3.0 one `target/fmu/HydraulicTensioner-fmi3.fmu` (or `$HYDRAULIC_TENSIONER_FMU3`).
 //! It is not built here: run `cargo run -p fmu-pack` first (`scripts/test-all.sh` does).
 //! Nesting a cargo build inside `cargo test` would fight over the target directory's lock,
 //! and a test that silently packed its own FMU could test something other than what ships.
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi3::import::Fmi3Import;
 use hydraulic_tensioner::variables::{self, vr};
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -17,25 +19,49 @@ pub use fmi;
 
 /// Path of the FMU under test; panics with the command that makes it when it is missing.
 pub fn fmu_path() -> PathBuf {
-    let path = std::env::var_os("HYDRAULIC_TENSIONER_FMU")
+    packed_fmu(
+        "HYDRAULIC_TENSIONER_FMU",
+        &format!("{}.fmu", variables::MODEL_IDENTIFIER),
+    )
+}
+
+/// Path of the FMI 3.0 FMU under test (`$HYDRAULIC_TENSIONER_FMU3`, default
+/// `target/fmu/HydraulicTensioner-fmi3.fmu`); panics when it is missing.
+pub fn fmu3_path() -> PathBuf {
+    packed_fmu(
+        "HYDRAULIC_TENSIONER_FMU3",
+        &format!("{}-fmi3.fmu", variables::MODEL_IDENTIFIER),
+    )
+}
+
+/// `$variable`, or `target/fmu/<file_name>`; panics with the command that makes it when
+/// the file is missing (a test must not pass on an FMU it did not run).
+fn packed_fmu(variable: &str, file_name: &str) -> PathBuf {
+    let path = std::env::var_os(variable)
         .map(PathBuf::from)
         .unwrap_or_else(|| {
             PathBuf::from(env!("CARGO_MANIFEST_DIR"))
                 .join("../target/fmu")
-                .join(format!("{}.fmu", variables::MODEL_IDENTIFIER))
+                .join(file_name)
         });
     assert!(
         path.is_file(),
-        "{} not found: build it first with `cargo run -p fmu-pack` (or set HYDRAULIC_TENSIONER_FMU)",
-        path.display()
+        "{} not found: build it first with `cargo run -p fmu-pack` (or set {})",
+        path.display(),
+        variable
     );
     path
 }
 
 /// The bytes of the file `name` inside the FMU, if it is there.
 pub fn packed_file(name: &str) -> Option<Vec<u8>> {
+    packed_file_of(&fmu_path(), name)
+}
+
+/// The bytes of the file `name` inside the archive `fmu`, if it is there.
+pub fn packed_file_of(fmu: &std::path::Path, name: &str) -> Option<Vec<u8>> {
     use std::io::Read;
-    let file = std::fs::File::open(fmu_path()).expect("FMU readable");
+    let file = std::fs::File::open(fmu).expect("FMU readable");
     let mut zip = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
     let mut entry = zip.by_name(name).ok()?;
     let mut data = Vec::new();
@@ -54,6 +80,75 @@ pub fn packed_names() -> Vec<String> {
 pub fn import() -> Fmi2Import {
     install_logger();
     fmi::import::from_path::<Fmi2Import>(fmu_path()).expect("rust-fmi imports the FMU")
+}
+
+/// The FMI 3.0 FMU, unzipped into a temporary directory and its model description parsed,
+/// as `fmi::import::from_path` does, but the description given to rust-fmi is
+/// [`rust_fmi_subset`] of the packed one.
+pub fn import3() -> Fmi3Import {
+    use fmi::traits::FmiImport;
+    install_logger();
+    let file = std::fs::File::open(fmu3_path()).expect("FMI 3.0 FMU readable");
+    let dir = tempfile::Builder::new()
+        .prefix("fmu-tests-fmi3")
+        .tempdir()
+        .expect("temporary directory");
+    zip::ZipArchive::new(file)
+        .and_then(|mut zip| zip.extract(dir.path()))
+        .expect("the FMI 3.0 FMU unzips");
+    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+        .expect("modelDescription.xml in the FMI 3.0 FMU");
+    Fmi3Import::new(dir, &rust_fmi_subset(&xml)).expect("rust-fmi imports the FMI 3.0 FMU")
+}
+
+/// `xml` reduced to what rust-fmi 0.8's FMI 3.0 schema (fmi-schema 0.8.0, the newest) reads.
+/// It parses strictly (an attribute it does not know is an error) and knows less than the
+/// standard: `Float64` variables without `quantity`, `unit`, `displayUnit`,
+/// `relativeQuantity`, `unbounded` and `nominal` (fmi3Variable.xsd has them all), and it
+/// spells `BaseUnit`'s `A` and `K` (ampere and kelvin exponents, fmi3Unit.xsd) `a` and `k`.
+/// Those attributes are dropped (they are metadata: no call of the FMI 3.0 API depends on
+/// them) and the two renamed; nothing else changes. The FMU's own description is checked
+/// against the standard's schema by FMPy's validate_fmu (tests/fmpy/test_fmi3.py).
+pub fn rust_fmi_subset(xml: &str) -> String {
+    const UNREAD: [&str; 6] = [
+        "quantity",
+        "unit",
+        "displayUnit",
+        "relativeQuantity",
+        "unbounded",
+        "nominal",
+    ];
+    let mut out = String::with_capacity(xml.len());
+    let mut rest = xml;
+    while let Some(start) = rest.find('<') {
+        let end = start + rest[start..].find('>').expect("every tag is closed");
+        out.push_str(&rest[..start]);
+        let tag = &rest[start..end];
+        if tag.starts_with("<Float64 ") {
+            out.push_str(&without_attributes(tag, &UNREAD));
+        } else if tag.starts_with("<BaseUnit ") {
+            out.push_str(&tag.replace(" A=", " a=").replace(" K=", " k="));
+        } else {
+            out.push_str(tag);
+        }
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The start tag `tag` without the attributes `names` (values in double quotes, as the
+/// generated description writes them).
+fn without_attributes(tag: &str, names: &[&str]) -> String {
+    let mut tag = tag.to_owned();
+    for name in names {
+        let key = format!(" {}=\"", name);
+        if let Some(at) = tag.find(&key) {
+            let value_end = at + key.len() + tag[at + key.len()..].find('"').expect("quoted");
+            tag.replace_range(at..=value_end, "");
+        }
+    }
+    tag
 }
 
 /// Value reference of the variable called `name` (from the library's table, which the FMU's

@@ -55,13 +55,8 @@ fn packed_fmu(variable: &str, file_name: &str) -> PathBuf {
 
 /// The bytes of the file `name` inside the FMU, if it is there.
 pub fn packed_file(name: &str) -> Option<Vec<u8>> {
-    packed_file_of(&fmu_path(), name)
-}
-
-/// The bytes of the file `name` inside the archive `fmu`, if it is there.
-pub fn packed_file_of(fmu: &std::path::Path, name: &str) -> Option<Vec<u8>> {
     use std::io::Read;
-    let file = std::fs::File::open(fmu).expect("FMU readable");
+    let file = std::fs::File::open(fmu_path()).expect("FMU readable");
     let mut zip = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
     let mut entry = zip.by_name(name).ok()?;
     let mut data = Vec::new();

@@ -11,14 +11,18 @@
 #   4. fmu-pack --require-win64, twice: the two FMUs must be byte-identical (reproducible)
 #   5. the win64 DLL from the FMU under wine against the linux64 .so from the FMU
 #      (scripts/win64/test-wine.sh)
-#   6. fmu-tests: the FMU imported by rust-fmi
-#   7. the FMPy harness (tests/fmpy/run.sh): validate_fmu, simulate_fmu vs the rig
-#   8. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
+#   6. fmu-tests: the FMUs (FMI 2.0 and 3.0) imported by rust-fmi
+#   7. the FMPy harness (tests/fmpy/run.sh): validate_fmu, simulate_fmu vs the rig, the FMI 3.0
+#      FMU against the FMI 2.0 one (test_fmi3.py)
+#   8. fmusim, the Reference FMUs' importer, built from third_party/reference-fmus-fmusim/
+#      (scripts/build-fmusim.sh, ~5 s) and run on both FMUs in CS, ME CVODE and ME Euler,
+#      against each other and the rig (tests/fmusim/run.sh, ~2 s)
+#   9. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
 #      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min)
-#   9. the chain-drive example's CI case (examples/chain-drive/run.sh --short): the FMU in a
+#  10. the chain-drive example's CI case (examples/chain-drive/run.sh --short): the FMU in a
 #      running timing drive on Exudyn (its own venv), physics tests of the fast drive, a few
 #      ms of the detailed drive, the coupling tests; ~2-4 min
-#  10. the README's first command (scripts/quickstart.sh) in a copy of the repository in a
+#  11. the README's first command (scripts/quickstart.sh) in a copy of the repository in a
 #      fresh temporary folder with nothing beside it: the product needs no ../shared; then,
 #      with the release `tensioner` it built: docs/cli.md's examples checked against the
 #      program (scripts/cli-examples.py --check), and params/paper-fit.json and .ssv must be
@@ -39,6 +43,11 @@
 #   python3 python3-venv      the FMPy harness' virtual environment (tests/fmpy/.venv)
 #   valgrind                  memcheck (scripts/valgrind.sh, scripts/valgrind-fmpy.sh)
 #   jq                        one example of docs/cli.md (scripts/cli-examples.py)
+#   cmake make pkg-config     fmusim's build (scripts/build-fmusim.sh; it fetches SUNDIALS 6's
+#                             CVODE as the libsundials-dev .deb with apt-get download, unpacked
+#                             there, not installed: installing it pulls in MPI and PETSc)
+#   libxml2-dev zlib1g-dev    ... fmusim's model-description parser and unzip
+#   libminizip-dev
 # The machine's own Rust toolchain (rustup: cargo, rustfmt, clippy) is assumed.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -55,7 +64,8 @@ done
 started=$SECONDS
 step() { printf '\n==> [%ss] %s\n' "$((SECONDS - started))" "$*"; }
 
-packages=(libclang-dev clang python3 python3-venv valgrind jq)
+packages=(libclang-dev clang python3 python3-venv valgrind jq
+    cmake make pkg-config libxml2-dev zlib1g-dev libminizip-dev)
 if ((win64)); then
     packages+=(rustc cargo libstd-rust-dev-windows gcc-mingw-w64-x86-64 wine64 wine)
 fi
@@ -140,11 +150,17 @@ EOF
         "$unpacked/binaries/linux64/HydraulicTensioner.so" "$guid" "$vr_s" "$vr_v" "$vr_f"
 fi
 
-step "fmu-tests (the FMU through rust-fmi)"
-HYDRAULIC_TENSIONER_FMU=$fmu cargo test -p fmu-tests
+# The FMI 3.0 archive fmu-pack writes next to the FMI 2.0 one.
+fmu3=${fmu%.fmu}-fmi3.fmu
+
+step "fmu-tests (the FMUs through rust-fmi, FMI 2.0 and 3.0)"
+HYDRAULIC_TENSIONER_FMU=$fmu HYDRAULIC_TENSIONER_FMU3=$fmu3 cargo test -p fmu-tests
 
 step "FMPy harness (tests/fmpy/run.sh)"
-HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" tests/fmpy/run.sh
+HYDRAULIC_TENSIONER_FMU=$fmu HYDRAULIC_TENSIONER_FMU3=$fmu3 TENSIONER_BIN="$target_dir/debug/tensioner" tests/fmpy/run.sh
+
+step "fmusim (Reference FMUs v0.0.39) on the FMI 2.0 and 3.0 FMUs, CS and ME (tests/fmusim/run.sh)"
+HYDRAULIC_TENSIONER_FMU=$fmu HYDRAULIC_TENSIONER_FMU3=$fmu3 TENSIONER_BIN="$target_dir/debug/tensioner" tests/fmusim/run.sh
 
 step "FMPy under memcheck, quick, scoped to HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick)"
 HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" scripts/valgrind-fmpy.sh --quick

@@ -10,7 +10,9 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi3::import::Fmi3Import;
-use hydraulic_tensioner::variables::{self, vr};
+use hydraulic_tensioner::model::Operating;
+use hydraulic_tensioner::rig::{self, RigResult, RigSettings};
+use hydraulic_tensioner::variables::{self, vr, Params};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 use std::sync::{Mutex, OnceLock};
@@ -180,6 +182,23 @@ pub fn initialized_with_tolerance(
     Common::enter_initialization_mode(&mut inst).expect("fmi2EnterInitializationMode");
     Common::exit_initialization_mode(&mut inst).expect("fmi2ExitInitializationMode");
     inst
+}
+
+/// The library's own rig on the baseline (its default settings: 0.2 mm at 100 Hz, the start
+/// values' parameters, supply pressure and oil temperature), the reference of the FMU runs;
+/// panics unless that is the excitation the caller drives the FMU with.
+pub fn rig_baseline(amplitude: f64, frequency: f64) -> RigResult {
+    let settings = RigSettings::default();
+    assert_eq!(
+        (settings.amplitude, settings.frequency),
+        (amplitude, frequency)
+    );
+    let start = |r| variables::by_vr(r).and_then(|v| v.start).unwrap();
+    let operating = Operating {
+        supply_p: start(vr::SUPPLY_P),
+        temperature: start(vr::OIL_T),
+    };
+    rig::run(&Params::default(), operating, &settings).expect("rig runs")
 }
 
 /// Plunger stroke and velocity of the rig's excitation `s = a sin(2 pi f t)`.

@@ -9,26 +9,12 @@ use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
 use fmi::traits::{FmiImport, FmiInstance, FmiModelExchange};
 use fmi::EventFlags;
 use fmu_tests::*;
-use hydraulic_tensioner::model::Operating;
-use hydraulic_tensioner::rig::{self, RigResult, RigSettings};
-use hydraulic_tensioner::variables::{self, vr, Params};
+use hydraulic_tensioner::variables::{self, vr};
 
 const A: f64 = 0.2e-3;
 const FREQ: f64 = 100.0;
 /// 1e-5 s communication step at 100 Hz.
 const STEPS: usize = 1000;
-
-/// The rig's baseline (the excitation the tests below drive the FMUs with).
-fn rig_baseline() -> RigResult {
-    let start = |r| variables::by_vr(r).and_then(|v| v.start).unwrap();
-    let operating = Operating {
-        supply_p: start(vr::SUPPLY_P),
-        temperature: start(vr::OIL_T),
-    };
-    let settings = RigSettings::default();
-    assert_eq!((settings.amplitude, settings.frequency), (A, FREQ));
-    rig::run(&Params::default(), operating, &settings).expect("rig runs")
-}
 
 /// An FMI 3.0 Co-Simulation instance in step mode at t = 0.
 fn initialized_cs(import: &fmi::fmi3::import::Fmi3Import, name: &str) -> InstanceCS {
@@ -108,7 +94,7 @@ fn the_fmi3_model_description_names_the_same_model() {
 /// with it predicts the next step's force 51 times better (rms, last cycle) than holding it.
 #[test]
 fn co_simulation_matches_fmi2_and_the_rig() {
-    let rig = rig_baseline();
+    let rig = rig_baseline(A, FREQ);
     let fmu3 = import3();
     let mut inst = initialized_cs(&fmu3, "cs3");
     let (force, rate) = run_sine3(&mut inst, rig.cycles);
@@ -221,7 +207,7 @@ fn euler<M: FmiModelExchange>(
 /// +3.1e-4).
 #[test]
 fn model_exchange_matches_fmi2_and_the_rig() {
-    let rig = rig_baseline();
+    let rig = rig_baseline(A, FREQ);
     let h = 2e-6;
     let n = (rig.cycles as f64 / FREQ / h).round() as usize;
     let per_cycle = (1.0 / FREQ / h).round() as usize;

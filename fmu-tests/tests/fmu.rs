@@ -6,10 +6,8 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::{FmiImport, FmiStatus};
 use fmu_tests::*;
-use hydraulic_tensioner::model::Operating;
 use hydraulic_tensioner::model_description::model_description_xml;
-use hydraulic_tensioner::rig::{self, RigSettings};
-use hydraulic_tensioner::variables::{self, vr, Params};
+use hydraulic_tensioner::variables::{self, vr};
 
 const A: f64 = 0.2e-3;
 const FREQ: f64 = 100.0;
@@ -271,14 +269,7 @@ fn bad_arguments_are_refused_with_a_message() {
 
 #[test]
 fn peak_force_of_the_baseline_sinusoid_matches_the_rig() {
-    let start = |vr| variables::by_vr(vr).and_then(|v| v.start).unwrap();
-    let operating = Operating {
-        supply_p: start(vr::SUPPLY_P),
-        temperature: start(vr::OIL_T),
-    };
-    let settings = RigSettings::default();
-    assert_eq!((settings.amplitude, settings.frequency), (A, FREQ));
-    let rig = rig::run(&Params::default(), operating, &settings).expect("rig runs");
+    let rig = rig_baseline(A, FREQ);
 
     let import = import();
     let mut inst = initialized(&import, "rig", &[]);

@@ -87,6 +87,14 @@ def rig(tensioner, tmp_path_factory):
     return run
 
 
+@pytest.fixture(scope="session")
+def baseline_cycles(rig) -> int:
+    """The cycles the rig needs on the baseline (start values) for a periodic cycle."""
+    reference = rig({})
+    assert reference.get("periodic", True), f"the rig did not reach a periodic cycle: {reference}"
+    return int(reference["cycles"])
+
+
 def input_table(stop_time: float, held: dict) -> np.ndarray:
     """plunger.s and plunger.v of s = a sin(2 pi f t) every INPUT_DT up to stop_time, and
     the inputs in `held` (supply.p, oil.T) as constant columns: every input has a column, so

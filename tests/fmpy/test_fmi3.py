@@ -42,13 +42,6 @@ RUNS = {
 
 
 @pytest.fixture(scope="module")
-def baseline_cycles(rig) -> int:
-    reference = rig({})
-    assert reference.get("periodic", True), f"the rig did not reach a periodic cycle: {reference}"
-    return int(reference["cycles"])
-
-
-@pytest.fixture(scope="module")
 def run(fmu, fmu3, baseline_cycles):
     """run(version, name) -> fmpy's result for the FMI `version` FMU over the baseline's
     cycles with the settings RUNS[name]."""

@@ -23,6 +23,7 @@ fmu = fmpy_harness.fmu
 fmu3 = fmpy_harness.fmu3
 tensioner = fmpy_harness.tensioner
 rig = fmpy_harness.rig
+baseline_cycles = fmpy_harness.baseline_cycles
 
 
 @pytest.fixture(scope="session")

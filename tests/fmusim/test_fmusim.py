@@ -41,17 +41,10 @@ RIG_TOLERANCE = {"cs": 3e-4, "me-cvode": 2e-3, "me-euler": 2e-3}
 
 
 @pytest.fixture(scope="module")
-def cycles(rig) -> int:
-    reference = rig({})
-    assert reference.get("periodic", True), f"the rig did not reach a periodic cycle: {reference}"
-    return int(reference["cycles"])
-
-
-@pytest.fixture(scope="module")
-def input_csv(cycles, tmp_path_factory) -> str:
+def input_csv(baseline_cycles, tmp_path_factory) -> str:
     """The baseline stroke and velocity every 1e-5 s as fmusim's input CSV (the other
     inputs keep their start values, which are the baseline's)."""
-    table = input_table(cycles * PERIOD, {})
+    table = input_table(baseline_cycles * PERIOD, {})
     path = tmp_path_factory.mktemp("fmusim") / "input.csv"
     np.savetxt(path, np.column_stack([table[n] for n in table.dtype.names]), delimiter=",",
                header=",".join(table.dtype.names), comments="", fmt="%.17g")
@@ -59,8 +52,9 @@ def input_csv(cycles, tmp_path_factory) -> str:
 
 
 @pytest.fixture(scope="module")
-def simulate(fmusim, fmu, fmu3, cycles, input_csv, tmp_path_factory):
+def simulate(fmusim, fmu, fmu3, baseline_cycles, input_csv, tmp_path_factory):
     """simulate(version, run) -> (time, plunger.F) of fmusim's run of the FMI `version` FMU."""
+    cycles = baseline_cycles
     cache = {}
 
     def run(version: int, name: str):

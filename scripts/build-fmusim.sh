@@ -35,8 +35,10 @@ sundials=$BUILD/sundials-dev
 if [[ ! -f $sundials/usr/include/cvode/cvode.h ]]; then
     rm -rf "$sundials" "$BUILD"/libsundials-dev_*.deb
     # apt-get download as root warns that the _apt user cannot write here; harmless.
-    (cd "$BUILD" && apt-get download -qq libsundials-dev) >>"$log" 2>&1 ||
-        fail "apt-get download libsundials-dev failed (run apt-get update first?)"
+    download() { (cd "$BUILD" && apt-get download -qq libsundials-dev) >>"$log" 2>&1; }
+    # Without package lists (a fresh container) it fails: as root, read them once and retry.
+    download || { [[ $(id -u) == 0 ]] && apt-get update -qq >>"$log" 2>&1 && download; } ||
+        fail "apt-get download libsundials-dev failed (as root, apt-get update first)"
     dpkg-deb -x "$BUILD"/libsundials-dev_*.deb "$sundials"
     rm -f "$BUILD"/libsundials-dev_*.deb
 fi

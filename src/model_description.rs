@@ -216,50 +216,9 @@ pub fn model_description_xml() -> String {
         ],
     );
 
-    w.open("UnitDefinitions", &[]);
-    for u in UNITS
-        .iter()
-        .filter(|u| variables::all().any(|v| v.unit == u.name))
-    {
-        w.open("Unit", &[("name", u.name.into())]);
-        let exps: Vec<(&str, String)> = [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k)]
-            .iter()
-            .filter(|(_, e)| *e != 0)
-            .map(|(n, e)| (*n, e.to_string()))
-            .collect();
-        w.empty("BaseUnit", &exps);
-        for d in u.display {
-            let mut attrs = vec![("name", d.name.into()), ("factor", real(d.factor))];
-            if d.offset != 0.0 {
-                attrs.push(("offset", real(d.offset)));
-            }
-            w.empty("DisplayUnit", &attrs);
-        }
-        w.close("Unit");
-    }
-    w.close("UnitDefinitions");
-
-    w.open("LogCategories", &[]);
-    for (name, description) in LOG_CATEGORIES {
-        w.empty(
-            "Category",
-            &[
-                ("name", (*name).into()),
-                ("description", (*description).into()),
-            ],
-        );
-    }
-    w.close("LogCategories");
-
-    w.empty(
-        "DefaultExperiment",
-        &[
-            ("startTime", real(DEFAULT_START_TIME)),
-            ("stopTime", real(DEFAULT_STOP_TIME)),
-            ("tolerance", real(DEFAULT_FMU_TOLERANCE)),
-            ("stepSize", real(DEFAULT_STEP_SIZE)),
-        ],
-    );
+    unit_definitions(&mut w);
+    log_categories(&mut w);
+    default_experiment(&mut w);
 
     w.open("ModelVariables", &[]);
     for v in variables::all() {
@@ -316,7 +275,80 @@ pub fn model_description_xml() -> String {
     w.finish()
 }
 
+/// `UnitDefinitions`: every unit of [`UNITS`] a table variable uses, with its display units
+/// (the same form in FMI 2.0 and 3.0: fmi2Unit.xsd and fmi3Unit.xsd agree).
+pub(crate) fn unit_definitions(w: &mut XmlWriter) {
+    w.open("UnitDefinitions", &[]);
+    for u in UNITS
+        .iter()
+        .filter(|u| variables::all().any(|v| v.unit == u.name))
+    {
+        w.open("Unit", &[("name", u.name.into())]);
+        let exps: Vec<(&str, String)> = [("kg", u.kg), ("m", u.m), ("s", u.s), ("K", u.k)]
+            .iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(n, e)| (*n, e.to_string()))
+            .collect();
+        w.empty("BaseUnit", &exps);
+        for d in u.display {
+            let mut attrs = vec![("name", d.name.into()), ("factor", real(d.factor))];
+            if d.offset != 0.0 {
+                attrs.push(("offset", real(d.offset)));
+            }
+            w.empty("DisplayUnit", &attrs);
+        }
+        w.close("Unit");
+    }
+    w.close("UnitDefinitions");
+}
+
+/// `LogCategories` from [`LOG_CATEGORIES`] (the same in FMI 2.0 and 3.0).
+pub(crate) fn log_categories(w: &mut XmlWriter) {
+    w.open("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        w.empty(
+            "Category",
+            &[
+                ("name", (*name).into()),
+                ("description", (*description).into()),
+            ],
+        );
+    }
+    w.close("LogCategories");
+}
+
+/// `DefaultExperiment` (the same in FMI 2.0 and 3.0).
+pub(crate) fn default_experiment(w: &mut XmlWriter) {
+    w.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", real(DEFAULT_START_TIME)),
+            ("stopTime", real(DEFAULT_STOP_TIME)),
+            ("tolerance", real(DEFAULT_FMU_TOLERANCE)),
+            ("stepSize", real(DEFAULT_STEP_SIZE)),
+        ],
+    );
+}
+
 fn scalar_variable(w: &mut XmlWriter, v: &Variable) {
+    w.open("ScalarVariable", &variable_attrs(v));
+    match v.ty {
+        VarType::Real => {
+            let mut attrs = real_attrs(v);
+            // Derivatives have no range, so this is where FMI 2.0's order puts it too.
+            if let Some(Reading::Derivative(i)) = v.reading {
+                attrs.push(("derivative", state_index(i).to_string()));
+            }
+            w.empty("Real", &attrs);
+        }
+        VarType::Boolean => w.empty("Boolean", &boolean_attrs(v)),
+    }
+    w.close("ScalarVariable");
+}
+
+/// A variable's `name`, `valueReference`, `description`, `causality`, `variability` and
+/// `initial`: the same attributes and rules in FMI 2.0 and 3.0 (module docs).
+pub(crate) fn variable_attrs(v: &Variable) -> Vec<(&'static str, String)> {
     let (causality, initial) = match v.causality {
         Causality::Parameter => ("parameter", Some("exact")),
         Causality::Input => ("input", None),
@@ -337,56 +369,58 @@ fn scalar_variable(w: &mut XmlWriter, v: &Variable) {
     if let Some(initial) = initial {
         attrs.push(("initial", initial.into()));
     }
-    w.open("ScalarVariable", &attrs);
+    attrs
+}
 
-    // A start value is written exactly when the standard requires one (initial exact, or
-    // an input); with initial="calculated" it is forbidden.
-    let start = match v.causality {
+/// The start value written: exactly when the standard requires one (initial exact, or an
+/// input); with initial="calculated" it is forbidden.
+fn written_start(v: &Variable) -> Option<f64> {
+    match v.causality {
         Causality::Output | Causality::Local => None,
         _ => v.start,
-    };
-    match v.ty {
-        VarType::Real => {
-            let mut attrs = Vec::new();
-            // A Real without a unit (the event indicators: a length or a force by mode).
-            let u = (!v.unit.is_empty()).then(|| {
-                unit_by_name(v.unit)
-                    .unwrap_or_else(|| panic!("{}: unit {:?} is not in UNITS", v.name, v.unit))
-            });
-            if let Some(u) = u {
-                attrs.push(("unit", u.name.into()));
-            }
-            if let (Some(d), Some(u)) = (v.display_unit, u) {
-                assert!(
-                    u.display.iter().any(|x| x.name == d),
-                    "{}: display unit {:?} is not defined for {:?}",
-                    v.name,
-                    d,
-                    u.name
-                );
-                attrs.push(("displayUnit", d.into()));
-            }
-            if let Some(s) = start {
-                attrs.push(("start", real(s)));
-            }
-            if let Some(Reading::Derivative(i)) = v.reading {
-                attrs.push(("derivative", state_index(i).to_string()));
-            }
-            if let Some((min, max)) = v.range.bounds() {
-                attrs.push(("min", real(min)));
-                attrs.push(("max", real(max)));
-            }
-            w.empty("Real", &attrs);
-        }
-        VarType::Boolean => {
-            let mut attrs = Vec::new();
-            if let Some(s) = start {
-                attrs.push(("start", if s != 0.0 { "true" } else { "false" }.into()));
-            }
-            w.empty("Boolean", &attrs);
-        }
     }
-    w.close("ScalarVariable");
+}
+
+/// A Real's (FMI 3.0: Float64's) `unit`, `displayUnit`, `start`, `min` and `max`.
+///
+/// # Panics
+/// If the unit or display unit is not in [`UNITS`] (module docs of [`model_description_xml`]).
+pub(crate) fn real_attrs(v: &Variable) -> Vec<(&'static str, String)> {
+    let mut attrs = Vec::new();
+    // A Real without a unit (the event indicators: a length or a force by mode).
+    let u = (!v.unit.is_empty()).then(|| {
+        unit_by_name(v.unit)
+            .unwrap_or_else(|| panic!("{}: unit {:?} is not in UNITS", v.name, v.unit))
+    });
+    if let Some(u) = u {
+        attrs.push(("unit", u.name.into()));
+    }
+    if let (Some(d), Some(u)) = (v.display_unit, u) {
+        assert!(
+            u.display.iter().any(|x| x.name == d),
+            "{}: display unit {:?} is not defined for {:?}",
+            v.name,
+            d,
+            u.name
+        );
+        attrs.push(("displayUnit", d.into()));
+    }
+    if let Some(s) = written_start(v) {
+        attrs.push(("start", real(s)));
+    }
+    if let Some((min, max)) = v.range.bounds() {
+        attrs.push(("min", real(min)));
+        attrs.push(("max", real(max)));
+    }
+    attrs
+}
+
+/// A Boolean's `start`, if written.
+pub(crate) fn boolean_attrs(v: &Variable) -> Vec<(&'static str, String)> {
+    written_start(v)
+        .map(|s| ("start", if s != 0.0 { "true" } else { "false" }.into()))
+        .into_iter()
+        .collect()
 }
 
 /// A `dependencies` attribute: the `ModelVariables` indices of states `states` and inputs
@@ -437,7 +471,7 @@ pub fn real(x: f64) -> String {
 }
 
 /// Escapes text for an attribute value in double quotes (also for comments' text).
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -456,21 +490,22 @@ fn escape(s: &str) -> String {
     out
 }
 
-/// A minimal indenting XML writer: elements, attributes in the given order, comments.
-struct XmlWriter {
+/// A minimal indenting XML writer: elements, attributes in the given order, comments (shared
+/// with [`crate::model_description_fmi3`] and [`crate::terminals_and_icons`]).
+pub(crate) struct XmlWriter {
     out: String,
     depth: usize,
 }
 
 impl XmlWriter {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         XmlWriter {
             out: String::new(),
             depth: 0,
         }
     }
 
-    fn declaration(&mut self) {
+    pub(crate) fn declaration(&mut self) {
         self.out
             .push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     }
@@ -502,25 +537,25 @@ impl XmlWriter {
         }
     }
 
-    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
+    pub(crate) fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
         self.start_tag(name, attrs);
         self.out.push_str(">\n");
         self.depth += 1;
     }
 
-    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+    pub(crate) fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
         self.start_tag(name, attrs);
         self.out.push_str("/>\n");
     }
 
-    fn close(&mut self, name: &str) {
+    pub(crate) fn close(&mut self, name: &str) {
         self.depth -= 1;
         self.indent();
         let _ = writeln!(self.out, "</{}>", name);
     }
 
     /// Appends ` <!-- text -->` to the line just written.
-    fn trailing_comment(&mut self, text: &str) {
+    pub(crate) fn trailing_comment(&mut self, text: &str) {
         assert!(
             !text.contains("--"),
             "'--' is not allowed in an XML comment"
@@ -530,7 +565,7 @@ impl XmlWriter {
         let _ = writeln!(self.out, " <!-- {} -->", escape(text));
     }
 
-    fn finish(self) -> String {
+    pub(crate) fn finish(self) -> String {
         assert_eq!(self.depth, 0, "unbalanced XML elements");
         self.out
     }
@@ -583,7 +618,11 @@ mod tests {
             }
         }
         for v in variables::all().filter(|v| v.ty == VarType::Boolean || unitless(v)) {
-            assert_eq!(v.unit, "", "{}: a Boolean or an indicator has no unit", v.name);
+            assert_eq!(
+                v.unit, "",
+                "{}: a Boolean or an indicator has no unit",
+                v.name
+            );
             assert_eq!(v.display_unit, None, "{}", v.name);
         }
     }

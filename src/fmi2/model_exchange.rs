@@ -114,6 +114,15 @@ pub const OUTPUT_DEPENDENCIES: &[(u32, &[usize], &[u32])] = &[
     (vr::PLUNGER_FMAX, &[0], &[vr::PLUNGER_S]),
 ];
 
+/// What each event indicator depends on, `(states, inputs)` as in [`DERIVATIVE_DEPENDENCIES`]:
+/// the check valve's event functions ([`crate::model::check_valve::CheckValve::event`]) read
+/// the chamber pressure, the ball's lift and the supply pressure (the squeeze film exerts no
+/// force on a ball at rest, so neither the ball's velocity nor the oil's temperature enters).
+/// FMI 3.0's `ModelStructure/EventIndicator` is written from it; a unit test checks it by
+/// perturbation in every ball mode.
+pub const INDICATOR_DEPENDENCIES: [(&[usize], &[u32]); EVENT_INDICATORS] =
+    [(&[0, 1], &[vr::SUPPLY_P]), (&[0, 1], &[vr::SUPPLY_P])];
+
 /// The states and inputs output `r` depends on ([`OUTPUT_DEPENDENCIES`]).
 ///
 /// # Panics
@@ -489,6 +498,19 @@ mod tests {
         for ((v, _), found) in now.iter().zip(&found) {
             let (states, inputs) = output_dependencies(v.vr);
             assert_eq!(*found, sorted(states, inputs), "{}", v.name);
+        }
+    }
+
+    /// The declared indicator dependencies are exactly the ones a perturbation changes, in
+    /// some ball mode.
+    #[test]
+    fn indicator_dependencies_are_the_event_functions() {
+        let params = all_terms_on();
+        let found = found_dependencies(&params, EVENT_INDICATORS, |m, inputs| {
+            m.indicators(&params, inputs).unwrap().to_vec()
+        });
+        for (k, (states, inputs)) in INDICATOR_DEPENDENCIES.iter().enumerate() {
+            assert_eq!(found[k], sorted(states, inputs), "indicator {}", k);
         }
     }
 

@@ -10,7 +10,8 @@
 //! - [`rig`]: the sinusoidal test-rig experiments of the paper;
 //! - [`fmi2`]: the FMI 2.0 Co-Simulation C API over [`simulation`];
 //! - [`paper`]: the published cases of Section 3.2 as rig experiments;
-//! - [`model_description`]: `modelDescription.xml` generated from [`variables`];
+//! - [`model_description`]: `modelDescription.xml` generated from [`variables`] (FMI 2.0;
+//!   [`model_description_fmi3`] the FMI 3.0 one, [`terminals_and_icons`] its plunger terminals);
 //! - [`param_file`]: parameter sets as JSON files keyed by the FMI names, generated and read.
 
 pub mod bench;
@@ -20,6 +21,7 @@ pub mod force_driven;
 pub mod leakdown;
 pub mod model;
 pub mod model_description;
+pub mod model_description_fmi3;
 pub mod paper;
 pub mod param_file;
 pub mod plant;
@@ -27,6 +29,7 @@ pub mod rig;
 pub mod simulation;
 pub mod solver;
 pub mod stroke_record;
+pub mod terminals_and_icons;
 pub mod variables;
 
 pub use simulation::Simulation;

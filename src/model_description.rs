@@ -130,6 +130,10 @@ pub const UNITS: &[Unit] = &[
     unit("m/s2", 0, 1, -2, 0, &[]),
 ];
 
+/// The model's `description` (FMI 2.0 and 3.0).
+pub const DESCRIPTION: &str = "Hydraulic automatic tensioner of an engine timing-chain drive \
+     (Feng, Yang, Wang): plunger stroke and velocity in, force on the chain guide out";
+
 /// `DefaultExperiment`: ten cycles of the paper's 100 Hz excitation.
 pub const DEFAULT_START_TIME: f64 = 0.0;
 /// Default stop time (s).
@@ -161,12 +165,7 @@ pub fn model_description_xml() -> String {
             ("fmiVersion", "2.0".into()),
             ("modelName", MODEL_IDENTIFIER.into()),
             ("guid", GUID.into()),
-            (
-                "description",
-                "Hydraulic automatic tensioner of an engine timing-chain drive (Feng, Yang, Wang): \
-                 plunger stroke and velocity in, force on the chain guide out"
-                    .into(),
-            ),
+            ("description", DESCRIPTION.into()),
             ("version", env!("CARGO_PKG_VERSION").into()),
             (
                 "generationTool",

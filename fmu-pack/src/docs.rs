@@ -27,9 +27,45 @@ pub struct Image {
     pub data: Vec<u8>,
 }
 
+/// What the page says about the standard of its archive: the FMI 2.0 and the FMI 3.0 FMU
+/// carry the same page but for these words.
+#[derive(Clone, Copy, Debug)]
+pub struct Standard {
+    /// The interfaces, as in the page's title.
+    pub title: &'static str,
+    /// The C functions that save and restore the FMU's state.
+    pub get_state: &'static str,
+    /// See `get_state`.
+    pub set_state: &'static str,
+    /// What the standard calls the token an importer checks against the binary.
+    pub token: &'static str,
+}
+
+/// The FMI 2.0 archive's page.
+pub const FMI2: Standard = Standard {
+    title: "FMI 2.0 Co-Simulation and Model Exchange",
+    get_state: "fmi2GetFMUstate",
+    set_state: "fmi2SetFMUstate",
+    token: "GUID",
+};
+
+/// The FMI 3.0 archive's page.
+pub const FMI3: Standard = Standard {
+    title: "FMI 3.0 Co-Simulation and Model Exchange",
+    get_state: "fmi3GetFMUState",
+    set_state: "fmi3SetFMUState",
+    token: "Instantiation token",
+};
+
 /// The page: `advice` is the Markdown of docs/coupling-advice.md (how to couple the FMU to a
-/// host), `platforms` the binaries' platforms in this archive.
-pub fn index_html(sets: &[ParamSet], images: &[Image], advice: &str, platforms: &[&str]) -> String {
+/// host), `platforms` the binaries' platforms in this archive, `standard` its standard.
+pub fn index_html(
+    sets: &[ParamSet],
+    images: &[Image],
+    advice: &str,
+    platforms: &[&str],
+    standard: Standard,
+) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
@@ -49,7 +85,7 @@ img {{ max-width: 100%; }}
 </style>
 </head>
 <body>
-<h1>{id}: hydraulic chain tensioner (FMI 2.0 Co-Simulation)</h1>
+<h1>{id}: hydraulic chain tensioner ({title})</h1>
 <p>Hydraulic automatic tensioner of an engine timing-chain drive after Feng, Yang and Wang:
 a plunger in a housing, a high-pressure oil chamber behind it, refilled from the engine's oil
 supply through a ball check valve and emptied by leakage through the radial clearance around
@@ -59,11 +95,15 @@ pressure), its viscosity and density depend on temperature.</p>
 compression positive) and the oil supply (<code>supply.p</code>, <code>oil.T</code>) and reads
 back the force on the chain guide (<code>plunger.F</code>) and the internal quantities. A stiff
 integrator with events (ball on its seat or stop) runs inside every communication step; steps
-of 1e-6 s to 1e-4 s are intended, with rollback through <code>fmi2GetFMUstate</code> /
-<code>fmi2SetFMUstate</code>. All values are SI, pressures absolute.</p>
-<p>GUID <code>{guid}</code>, FMU version {version}.</p>
+of 1e-6 s to 1e-4 s are intended, with rollback through <code>{get_state}</code> /
+<code>{set_state}</code>. All values are SI, pressures absolute.</p>
+<p>{token} <code>{guid}</code>, FMU version {version}.</p>
 "#,
         id = variables::MODEL_IDENTIFIER,
+        title = standard.title,
+        get_state = standard.get_state,
+        set_state = standard.set_state,
+        token = standard.token,
         guid = variables::GUID,
         version = env!("CARGO_PKG_VERSION"),
     );
@@ -364,6 +404,7 @@ mod tests {
             &[],
             "Use **1e-5 s** steps.\n",
             &["linux64", "win64"],
+            FMI2,
         );
         for v in variables::all() {
             assert!(
@@ -379,6 +420,20 @@ mod tests {
         assert!(!html.contains("<h2>Results</h2>"));
         assert!(html.contains("<code>binaries/linux64</code>, <code>binaries/win64</code>"));
         assert!(html.contains("Use <strong>1e-5 s</strong> steps."));
+        assert!(html.contains("fmi2GetFMUstate") && !html.contains("fmi3"));
+    }
+
+    /// The FMI 3.0 archive's page names FMI 3.0's functions and token, and no FMI 2.0 one.
+    #[test]
+    fn fmi3_page_speaks_fmi3() {
+        let html = index_html(&[], &[], "", &["x86_64-linux"], FMI3);
+        assert!(html.contains("(FMI 3.0 Co-Simulation and Model Exchange)</h1>"));
+        assert!(html.contains("<code>fmi3GetFMUState</code>"));
+        assert!(html.contains("Instantiation token <code>"));
+        assert!(
+            !html.contains("fmi2") && !html.contains("GUID"),
+            "no FMI 2.0 words"
+        );
     }
 
     /// The repository's coupling advice goes into the page whole: the connection, the step,
@@ -386,7 +441,7 @@ mod tests {
     #[test]
     fn page_carries_the_coupling_advice() {
         let md = include_str!("../../docs/coupling-advice.md");
-        let html = index_html(&[], &[], md, &["linux64"]);
+        let html = index_html(&[], &[], md, &["linux64"], FMI2);
         for phrase in [
             "<h2>Coupling it to a multibody host</h2>",
             "<code>plunger.s</code>",

@@ -1,14 +1,22 @@
-//! `fmu-pack`: builds and packs `target/fmu/HydraulicTensioner.fmu`.
+//! `fmu-pack`: builds and packs `target/fmu/HydraulicTensioner.fmu` (FMI 2.0) and, next to
+//! it, `HydraulicTensioner-fmi3.fmu` (FMI 3.0) around the same binaries.
 //!
-//! 1. `modelDescription.xml` is generated from the variable table and must equal the
-//!    committed top-level copy (`--xml-only` rewrites that copy instead);
+//! 1. `modelDescription.xml` (FMI 2.0), `fmi3/modelDescription.xml` and
+//!    `fmi3/terminalsAndIcons.xml` are generated from the variable table and must equal the
+//!    committed copies (`--xml-only` rewrites those copies instead);
 //! 2. `binaries/linux64/HydraulicTensioner.so` is the FMU crate's cdylib, built here with
 //!    `cargo build --release -p hydraulic-tensioner` (or taken from `--so`);
 //! 3. `binaries/win64/HydraulicTensioner.dll` comes from `scripts/win64/build-dll.sh` when
 //!    the cross toolchain is installed (skipped with a message otherwise; `--require-win64`
 //!    makes that an error);
 //! 4. `documentation/index.html` and the parameter sets `resources/params/*.json`, `*.ssv`
-//!    are added, then everything is zipped byte-reproducibly (see [`archive`]).
+//!    are added, then everything is zipped byte-reproducibly (see [`archive`]);
+//! 5. the FMI 3.0 archive holds the FMI 3.0 description, `terminalsAndIcons/`, the same
+//!    binaries under FMI 3.0's platform tuples (`x86_64-linux`, `x86_64-windows`: FMI 3.0.2,
+//!    2.5.1.4), the same parameter sets and the page in FMI 3.0's words. It is written next
+//!    to the FMI 2.0 one, named `<name>-fmi3.fmu` ([`fmi3_path`]). Standard output stays the
+//!    FMI 2.0 archive's path alone (scripts capture it); the FMI 3.0 path goes to standard
+//!    error.
 
 mod archive;
 mod docs;
@@ -16,6 +24,8 @@ mod docs;
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use hydraulic_tensioner::model_description::model_description_xml;
+use hydraulic_tensioner::model_description_fmi3::model_description_fmi3_xml;
+use hydraulic_tensioner::terminals_and_icons::terminals_and_icons_xml;
 use hydraulic_tensioner::variables::MODEL_IDENTIFIER;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
@@ -34,10 +44,11 @@ const WIN64_APT: &str = "apt-get install -y --no-install-recommends rustc cargo 
 #[derive(Parser, Debug)]
 #[command(
     version,
-    about = "Packs the HydraulicTensioner FMU (FMI 2.0 Co-Simulation)"
+    about = "Packs the HydraulicTensioner FMUs (FMI 2.0, and FMI 3.0 next to it)"
 )]
 struct Args {
-    /// Only rewrite the committed modelDescription.xml from the variable table, then exit.
+    /// Only rewrite the committed model descriptions (modelDescription.xml,
+    /// fmi3/modelDescription.xml, fmi3/terminalsAndIcons.xml) from the variable table, then exit.
     #[arg(long)]
     xml_only: bool,
 
@@ -62,7 +73,8 @@ struct Args {
     #[arg(long, value_name = "PLATFORM=PATH")]
     extra_binary: Vec<String>,
 
-    /// Where to write the FMU [default: <repo>/target/fmu/HydraulicTensioner.fmu].
+    /// Where to write the FMI 2.0 FMU [default: <repo>/target/fmu/HydraulicTensioner.fmu];
+    /// the FMI 3.0 one goes next to it as NAME-fmi3.fmu.
     #[arg(short, long, value_name = "PATH")]
     output: Option<PathBuf>,
 }
@@ -85,24 +97,64 @@ fn repo_root() -> PathBuf {
         .to_path_buf()
 }
 
+/// Every committed generated file: its path under the repository root and its contents.
+fn descriptions() -> [(&'static str, String); 3] {
+    [
+        ("modelDescription.xml", model_description_xml()),
+        ("fmi3/modelDescription.xml", model_description_fmi3_xml()),
+        ("fmi3/terminalsAndIcons.xml", terminals_and_icons_xml()),
+    ]
+}
+
+/// The FMI 3.0 archive's path: `NAME-fmi3.fmu` next to the FMI 2.0 archive `NAME.fmu`.
+fn fmi3_path(fmi2: &Path) -> PathBuf {
+    let stem = fmi2.file_stem().unwrap_or_default().to_string_lossy();
+    fmi2.with_file_name(format!("{}-fmi3.fmu", stem))
+}
+
+/// FMI 3.0's platform tuple for an FMI 2.0 platform name (FMI 3.0.2, 2.5.1.4, the table of
+/// "Platform Tuple Examples"); `None` where FMI 2.0's name does not say the architecture
+/// FMI 3.0 needs (`darwin64` may be either macOS architecture).
+fn fmi3_platform(fmi2: &str) -> Option<&'static str> {
+    match fmi2 {
+        "linux64" => Some("x86_64-linux"),
+        "linux32" => Some("x86-linux"),
+        "win64" => Some("x86_64-windows"),
+        "win32" => Some("x86-windows"),
+        _ => None,
+    }
+}
+
 fn run(args: Args) -> Result<()> {
     let root = repo_root();
-    let xml = model_description_xml();
-    let committed_path = root.join("modelDescription.xml");
+    let generated = descriptions();
     if args.xml_only {
-        std::fs::write(&committed_path, &xml)
-            .with_context(|| format!("writing {}", committed_path.display()))?;
-        eprintln!("fmu-pack: wrote {}", committed_path.display());
+        for (path, text) in &generated {
+            let path = root.join(path);
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("creating {}", dir.display()))?;
+            }
+            std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+            eprintln!("fmu-pack: wrote {}", path.display());
+        }
         return Ok(());
     }
-    let committed = std::fs::read_to_string(&committed_path).unwrap_or_default();
-    if committed != xml {
+    let stale: Vec<&str> = generated
+        .iter()
+        .filter(|(path, text)| {
+            std::fs::read_to_string(root.join(path)).unwrap_or_default() != *text
+        })
+        .map(|(path, _)| *path)
+        .collect();
+    if !stale.is_empty() {
         bail!(
-            "{} differs from the one generated from src/variables.rs; \
-             run `cargo run -p fmu-pack -- --xml-only` and commit it",
-            committed_path.display()
+            "{} not what src/variables.rs generates; \
+             run `cargo run -p fmu-pack -- --xml-only` and commit the result",
+            stale.join(", ")
         );
     }
+    let [(_, xml), (_, xml3), (_, terminals)] = generated;
 
     let mut entries = archive::Entries::new();
     entries.insert("modelDescription.xml".into(), xml.into_bytes());
@@ -154,21 +206,50 @@ fn run(args: Args) -> Result<()> {
         .with_context(|| format!("reading {}", advice_path.display()))?;
     entries.insert(
         "documentation/index.html".into(),
-        docs::index_html(&sets, &images, &advice, &platforms(&entries)).into_bytes(),
+        docs::index_html(&sets, &images, &advice, &platforms(&entries), docs::FMI2).into_bytes(),
     );
+
+    let mut entries3 = archive::Entries::new();
+    entries3.insert("modelDescription.xml".into(), xml3.into_bytes());
+    entries3.insert(
+        "terminalsAndIcons/terminalsAndIcons.xml".into(),
+        terminals.into_bytes(),
+    );
+    for (name, data) in &entries {
+        if let Some(rest) = name.strip_prefix("binaries/") {
+            let (platform, file) = rest.split_once('/').unwrap_or((rest, ""));
+            match fmi3_platform(platform) {
+                Some(tuple) => {
+                    entries3.insert(format!("binaries/{}/{}", tuple, file), data.clone());
+                }
+                None => eprintln!(
+                    "fmu-pack: FMI 3.0: {} not packed: the FMI 2.0 platform {:?} names no \
+                     FMI 3.0 platform tuple (architecture-system, e.g. aarch64-darwin)",
+                    name, platform
+                ),
+            }
+        } else if name.starts_with("resources/") {
+            entries3.insert(name.clone(), data.clone());
+        }
+    }
+    let page3 = docs::index_html(&sets, &images, &advice, &platforms(&entries3), docs::FMI3);
+    entries3.insert("documentation/index.html".into(), page3.into_bytes());
 
     let out = args.output.unwrap_or_else(|| {
         root.join("target/fmu")
             .join(format!("{}.fmu", MODEL_IDENTIFIER))
     });
+    let out3 = fmi3_path(&out);
     archive::write(&entries, &out)?;
-    for name in entries.keys() {
-        eprintln!("fmu-pack:   {}", name);
+    archive::write(&entries3, &out3)?;
+    for (archive, list) in [(&out, &entries), (&out3, &entries3)] {
+        eprintln!("fmu-pack: {}:", archive.display());
+        for name in list.keys() {
+            eprintln!("fmu-pack:   {}", name);
+        }
+        eprintln!("fmu-pack:   platforms: {}", platforms(list).join(", "));
     }
-    eprintln!(
-        "fmu-pack: platforms in the FMU: {}",
-        platforms(&entries).join(", ")
-    );
+    eprintln!("fmu-pack: FMI 3.0: {}", out3.display());
     println!("{}", out.display());
     Ok(())
 }
@@ -335,4 +416,28 @@ fn sorted_files(dir: &Path, exts: &[&str]) -> Result<Vec<String>> {
     }
     names.sort();
     Ok(names)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fmi3_archive_sits_next_to_the_fmi2_one() {
+        assert_eq!(
+            fmi3_path(Path::new("target/fmu/HydraulicTensioner.fmu")),
+            Path::new("target/fmu/HydraulicTensioner-fmi3.fmu")
+        );
+        assert_eq!(
+            fmi3_path(Path::new("/tmp/check.fmu")),
+            Path::new("/tmp/check-fmi3.fmu")
+        );
+    }
+
+    #[test]
+    fn platform_tuples_are_fmi3s() {
+        assert_eq!(fmi3_platform("linux64"), Some("x86_64-linux"));
+        assert_eq!(fmi3_platform("win64"), Some("x86_64-windows"));
+        assert_eq!(fmi3_platform("darwin64"), None);
+    }
 }

@@ -423,7 +423,7 @@ mod tests {
         assert!(html.contains("fmi2GetFMUstate") && !html.contains("fmi3"));
     }
 
-    /// The FMI 3.0 archive's page names FMI 3.0's functions and token, and no FMI 2.0 one.
+    /// The FMI 3.0 archive's page introduces itself with FMI 3.0's functions and token.
     #[test]
     fn fmi3_page_speaks_fmi3() {
         let html = index_html(&[], &[], "", &["x86_64-linux"], FMI3);

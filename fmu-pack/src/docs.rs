@@ -430,9 +430,12 @@ mod tests {
         assert!(html.contains("(FMI 3.0 Co-Simulation and Model Exchange)</h1>"));
         assert!(html.contains("<code>fmi3GetFMUState</code>"));
         assert!(html.contains("Instantiation token <code>"));
+        // The introduction (the variables' own descriptions name FMI 2.0 functions).
+        let intro = &html[..html.find("<h2>Platforms").unwrap()];
         assert!(
-            !html.contains("fmi2") && !html.contains("GUID"),
-            "no FMI 2.0 words"
+            !intro.contains("fmi2") && !intro.contains("GUID"),
+            "{}",
+            intro
         );
     }
 

@@ -8,7 +8,8 @@
 #      C API under ASan/LSan (scripts/fuzz.sh)
 #   3. the FMU crate built by Debian's rustc 1.63 (scripts/win64/check-163.sh): the win64
 #      DLL is built by that compiler, so 1.63 breakage must fail here, not at release
-#   4. fmu-pack --require-win64, twice: the two FMUs must be byte-identical (reproducible)
+#   4. fmu-pack --require-win64, twice: the two FMI 2.0 FMUs must be byte-identical, and the
+#      two FMI 3.0 ones (reproducible)
 #   5. the win64 DLL from the FMU under wine against the linux64 .so from the FMU
 #      (scripts/win64/test-wine.sh)
 #   6. fmu-tests: the FMU imported by rust-fmi
@@ -113,14 +114,19 @@ step "fmu-pack ${pack_flags[*]} (twice: the archives must be byte-identical)"
 # above, and neither does heavy work (fmu-pack builds the FMU's library in release itself).
 cargo build --quiet -p fmu-pack -p tensioner-cli
 target_dir=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+# fmu-pack prints the FMI 2.0 archive's path; the FMI 3.0 one is NAME-fmi3.fmu next to it.
 fmu=$("$target_dir/debug/fmu-pack" "${pack_flags[@]}")
+fmu3=${fmu%.fmu}-fmi3.fmu
 again="$target_dir/fmu/reproducibility-check.fmu"
 "$target_dir/debug/fmu-pack" "${pack_flags[@]}" --output "$again" >/dev/null
-sha_a=$(sha256sum <"$fmu" | cut -d' ' -f1)
-sha_b=$(sha256sum <"$again" | cut -d' ' -f1)
-rm -f "$again"
-echo "sha256 $sha_a $fmu"
-[[ $sha_a == "$sha_b" ]] || { echo "FAILED: packing twice gave different archives ($sha_b)" >&2; exit 1; }
+for pair in "$fmu $again" "$fmu3 ${again%.fmu}-fmi3.fmu"; do
+    read -r first second <<<"$pair"
+    sha_a=$(sha256sum <"$first" | cut -d' ' -f1)
+    sha_b=$(sha256sum <"$second" | cut -d' ' -f1)
+    rm -f "$second"
+    echo "sha256 $sha_a $first"
+    [[ $sha_a == "$sha_b" ]] || { echo "FAILED: packing twice gave different archives: $first ($sha_b)" >&2; exit 1; }
+done
 
 if ((win64)); then
     step "win64 DLL under wine vs linux64 .so (scripts/win64/test-wine.sh)"

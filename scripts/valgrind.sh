@@ -25,8 +25,9 @@
 #     cargo's default), i.e. the very binaries `cargo test --release -p tensioner-hardening`
 #     built just before (stacks then name functions, without file:line: rerun without
 #     --quick for those). It runs, picked by the test harness' name filters:
-#       - hydraulic_tensioner (lib unit tests), filter `fmi2::`: the C API tests
-#         (src/fmi2/tests/ and the exports, logging and state unit tests);
+#       - hydraulic_tensioner (lib unit tests), filters `fmi2::` and `fmi3::`: the C API tests
+#         of both standards (src/fmi2/tests/, src/fmi3/tests.rs and the exports, logging and
+#         state unit tests);
 #       - every test binary of tensioner-hardening as above (call sequences with
 #         PROPTEST_CASES=48 instead of CI's 256, corpus and regression replay, lifecycle =
 #         the instantiate/free cycles, concurrency, quick soak, extreme scenarios) with
@@ -119,7 +120,7 @@ run() { # name, binary, test-harness args...
 while read -r name bin; do
     case $name in
         hydraulic_tensioner)
-            if ((quick)); then run "$name" "$bin" fmi2::; else run "$name" "$bin"; fi
+            if ((quick)); then run "$name" "$bin" fmi2:: fmi3::; else run "$name" "$bin"; fi
             ;;
         extreme)
             if [[ -n $full ]]; then

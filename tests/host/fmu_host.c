@@ -1,13 +1,15 @@
 /*
- * Minimal FMI 2.0 Co-Simulation host, used to compare the linux64 and win64 binaries of
- * the FMU (the Windows build runs under wine). One source for both platforms:
+ * Minimal FMI 2.0 / FMI 3.0 Co-Simulation host, used to compare the linux64 and win64
+ * binaries of the FMU (the Windows build runs under wine), through either standard's
+ * functions (the library exports both). One source for both platforms:
  *   gcc -std=c99 -O2 -o fmu_host fmu_host.c -ldl -lm
  *   x86_64-w64-mingw32-gcc -std=c99 -O2 -static -o fmu_host.exe fmu_host.c
  *
  * usage: fmu_host LIB GUID VR_S VR_V VR_F AMPLITUDE FREQ STEP DURATION
  * Drives s(t) = a sin(2 pi f t) into VR_S and v(t) = ds/dt into VR_V, steps with a fixed
  * communication step, and prints the maximum of VR_F over the last period (%.17g).
- * Exit 0 on success, 1 on any error. FMU_HOST_LOGGING=1 turns the FMU's logging on.
+ * Exit 0 on success, 1 on any error. FMU_HOST_LOGGING=1 turns the FMU's logging on;
+ * FMU_HOST_FMI=3 drives the fmi3* functions (GUID is then the instantiation token).
  */
 #ifdef _WIN32
 /* MinGW's own printf: msvcrt's does not print %.17g exactly. */
@@ -56,6 +58,20 @@ typedef fmi2Status fmi2GetRealTYPE(fmi2Component, const fmi2ValueReference[], si
 typedef fmi2Status fmi2DoStepTYPE(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
 typedef void fmi2FreeInstanceTYPE(fmi2Component);
 
+/* The FMI 3.0 types and functions this host needs (fmi3PlatformTypes.h /
+ * fmi3FunctionTypes.h). fmi3Status has fmi2Status's values without fmi2Pending. */
+#include <stdbool.h>
+typedef void *fmi3Instance;
+typedef void (*fmi3LogMessageCallback)(void *, int, const char *, const char *);
+typedef fmi3Instance fmi3InstantiateCoSimulationTYPE(const char *, const char *, const char *, bool, bool,
+                                                     bool, bool, const unsigned int[], size_t, void *,
+                                                     fmi3LogMessageCallback, void (*)(void));
+typedef int fmi3EnterInitializationModeTYPE(fmi3Instance, bool, double, double, bool, double);
+typedef int fmi3InstanceOnlyTYPE(fmi3Instance); /* ExitInitializationMode, Terminate */
+typedef int fmi3SetFloat64TYPE(fmi3Instance, const unsigned int[], size_t, const double[], size_t);
+typedef int fmi3GetFloat64TYPE(fmi3Instance, const unsigned int[], size_t, double[], size_t);
+typedef int fmi3DoStepTYPE(fmi3Instance, double, double, bool, bool *, bool *, bool *, double *);
+
 /* void (*)(void) converts to and from any function pointer type without warnings. */
 typedef void (*fn_t)(void);
 #ifdef _WIN32
@@ -101,6 +117,13 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
         va_end(ap);
     }
     fputc('\n', stderr);
+}
+
+static void log_message(void *env, int status, const char *category, const char *message)
+{
+    (void)env;
+    fprintf(stderr, "[fmu] %s %s: %s\n", status_name((fmi2Status)status), category ? category : "",
+            message ? message : "");
 }
 
 /* Worst status seen; decides whether fmi2FreeInstance may still be called. */
@@ -152,6 +175,74 @@ static int parse_vr(const char *s, const char *what, fmi2ValueReference *out)
         var = (type *)f_;                                                                \
     } while (0)
 
+/* The run of main() through the fmi3* functions: the same stroke, the same steps. Returns
+ * 1 with the peak in *peak, 0 on an error (said on stderr). */
+static int fmi3_run(lib_t lib, char **argv, unsigned int vr_s, unsigned int vr_v, unsigned int vr_f,
+                    double a, double freq, double h, long n, long per_period, double *peak)
+{
+    const double pi = 3.14159265358979323846;
+    const unsigned int vr_in[2] = {vr_s, vr_v};
+    fmi2GetVersionTYPE *getVersion;
+    fmi3InstantiateCoSimulationTYPE *instantiate;
+    fmi3EnterInitializationModeTYPE *enterInit;
+    fmi3InstanceOnlyTYPE *exitInit, *terminate;
+    fmi3SetFloat64TYPE *setFloat64;
+    fmi3GetFloat64TYPE *getFloat64;
+    fmi3DoStepTYPE *doStep;
+    fmi2FreeInstanceTYPE *freeInstance = NULL;
+    fmi3Instance c = NULL;
+    long k;
+    int result = 0;
+
+    RESOLVE(getVersion, fmi2GetVersionTYPE, "fmi3GetVersion");
+    RESOLVE(instantiate, fmi3InstantiateCoSimulationTYPE, "fmi3InstantiateCoSimulation");
+    RESOLVE(enterInit, fmi3EnterInitializationModeTYPE, "fmi3EnterInitializationMode");
+    RESOLVE(exitInit, fmi3InstanceOnlyTYPE, "fmi3ExitInitializationMode");
+    RESOLVE(setFloat64, fmi3SetFloat64TYPE, "fmi3SetFloat64");
+    RESOLVE(getFloat64, fmi3GetFloat64TYPE, "fmi3GetFloat64");
+    RESOLVE(doStep, fmi3DoStepTYPE, "fmi3DoStep");
+    RESOLVE(terminate, fmi3InstanceOnlyTYPE, "fmi3Terminate");
+    RESOLVE(freeInstance, fmi2FreeInstanceTYPE, "fmi3FreeInstance");
+    if (!getVersion() || strcmp(getVersion(), "3.0") != 0) {
+        fprintf(stderr, "fmu_host: not an FMI 3.0 binary (version %s)\n", getVersion() ? getVersion() : "NULL");
+        goto done;
+    }
+    c = instantiate("fmu_host", argv[2], NULL, false, getenv("FMU_HOST_LOGGING") != NULL, false, false, NULL, 0,
+                    NULL, log_message, NULL);
+    if (!c) {
+        fprintf(stderr, "fmu_host: fmi3InstantiateCoSimulation returned NULL (wrong token?)\n");
+        goto done;
+    }
+    if (!ok((fmi2Status)enterInit(c, false, 0.0, 0.0, true, n * h), "fmi3EnterInitializationMode"))
+        goto done;
+    for (k = 0; k < n; k++) {
+        double t = k * h, w = 2.0 * pi * freq, y, in[2], last;
+        bool event, stop, early;
+        in[0] = a * sin(w * t);
+        in[1] = a * w * cos(w * t);
+        if (!ok((fmi2Status)setFloat64(c, vr_in, 2, in, 2), "fmi3SetFloat64"))
+            goto done;
+        if (k == 0 && !ok((fmi2Status)exitInit(c), "fmi3ExitInitializationMode"))
+            goto done;
+        if (!ok((fmi2Status)doStep(c, t, h, true, &event, &stop, &early, &last), "fmi3DoStep") ||
+            !ok((fmi2Status)getFloat64(c, &vr_f, 1, &y, 1), "fmi3GetFloat64"))
+            goto done;
+        if (!isfinite(y) || last != t + h || event || stop || early) {
+            fprintf(stderr, "fmu_host: output %g, lastSuccessfulTime %.17g, flags %d%d%d at t = %.17g\n", y, last,
+                    event, stop, early, t + h);
+            goto done;
+        }
+        if (k >= n - per_period && y > *peak)
+            *peak = y;
+    }
+    result = ok((fmi2Status)terminate(c), "fmi3Terminate");
+
+done:
+    if (c && worst != fmi2Fatal)
+        freeInstance(c);
+    return result;
+}
+
 int main(int argc, char **argv)
 {
     const double pi = 3.14159265358979323846;
@@ -171,6 +262,8 @@ int main(int argc, char **argv)
     fmi2GetRealTYPE *getReal;
     fmi2DoStepTYPE *doStep;
     fmi2FreeInstanceTYPE *freeInstance = NULL;
+    const char *standard = getenv("FMU_HOST_FMI");
+    int fmi3 = standard && strcmp(standard, "3") == 0;
 
     if (argc != 10) {
         fprintf(stderr, "usage: %s LIB GUID VR_S VR_V VR_F AMPLITUDE FREQ STEP DURATION\n", argv[0]);
@@ -196,6 +289,11 @@ int main(int argc, char **argv)
     if (!lib) {
         fprintf(stderr, "fmu_host: cannot load %s: %s\n", argv[1], lib_error());
         return 1;
+    }
+    if (fmi3) {
+        if (fmi3_run(lib, argv, vr_s, vr_v, vr_f, a, freq, h, n, per_period, &peak))
+            rc = 0;
+        goto printed;
     }
     RESOLVE(getVersion, fmi2GetVersionTYPE, "fmi2GetVersion");
     RESOLVE(getTypesPlatform, fmi2GetTypesPlatformTYPE, "fmi2GetTypesPlatform");
@@ -246,8 +344,12 @@ int main(int argc, char **argv)
     }
     if (!ok(terminate(c), "fmi2Terminate"))
         goto done;
-    printf("%.17g\n", peak);
-    rc = fflush(stdout) == 0 ? 0 : 1;
+    rc = 0;
+printed:
+    if (rc == 0) {
+        printf("%.17g\n", peak);
+        rc = fflush(stdout) == 0 ? 0 : 1;
+    }
 
 done:
     /* After fmi2Fatal the standard allows no further call into the FMU. */

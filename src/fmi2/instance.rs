@@ -432,7 +432,7 @@ impl Instance {
             None => Ok(()),
             Some(&r) => Err(match variables::by_vr(r) {
                 Some(var) => format!(
-                    "{} (value reference {}) is not an {} variable; this model has none",
+                    "{} (value reference {}) is not of type {}: this model has no variables of that type",
                     var.name, r, type_name
                 ),
                 None => unknown(r),
@@ -448,7 +448,7 @@ impl Instance {
         Err(format!(
             "parameter {} can only be set before fmi2ExitInitializationMode (the instance is in state {})",
             var.name,
-            self.core.state.name()
+            self.core.state.name_in(self.logger.standard())
         ))
     }
 

@@ -38,6 +38,9 @@
 //! - the capability flags are [`crate::fmi3`]'s constants; the flags without one there are
 //!   features this FMU does not have (intermediate update, early return, evaluate discrete
 //!   states, execution tool), written `false` explicitly so the file says so.
+//!
+//! Over 500 lines with its tests, which check the generated XML against the table and the
+//! Model Exchange dependency tables element by element.
 
 use crate::fmi2::model_exchange;
 use crate::fmi3;

@@ -5,10 +5,21 @@
 # nothing beside the repository. The win64 DLL is included when Debian's cross toolchain is
 # installed; the last line of the packing says which platforms went into the FMU.
 #
+# usage: scripts/quickstart.sh [--no-win64]
+#   --no-win64  pack linux64 only, as on a machine without the cross toolchain
+#               (scripts/test-all.sh passes it: its own steps build and test the DLL)
+#
 # The build tools' own progress lines (cargo's "Compiling ...") go to target/quickstart-build.log,
 # shown in full only when a step fails.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+pack_flags=()
+for arg in "$@"; do
+    case $arg in
+        --no-win64) pack_flags=(--no-win64) ;;
+        *) echo "usage: $0 [--no-win64]" >&2; exit 2 ;;
+    esac
+done
 
 mkdir -p target
 log=target/quickstart-build.log
@@ -25,7 +36,7 @@ quietly() {
 
 echo "Building (a few minutes on a fresh machine; build output in $log) ..."
 quietly cargo build --release --quiet -p fmu-pack -p tensioner-cli
-fmu=$(quietly cargo run --release --quiet -p fmu-pack)
+fmu=$(quietly cargo run --release --quiet -p fmu-pack -- "${pack_flags[@]}")
 # fmu-pack's own messages (win64 skipped or built, the platforms), not the compilers'.
 grep '^fmu-pack: \(win64\|platforms\)' "$log" || true
 echo "FMU: $fmu"

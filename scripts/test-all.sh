@@ -23,8 +23,9 @@
 #  10. the chain-drive example's CI case (examples/chain-drive/run.sh --short): the FMU in a
 #      running timing drive on Exudyn (its own venv), physics tests of the fast drive, a few
 #      ms of the detailed drive, the coupling tests; ~2-4 min
-#  11. the README's first command (scripts/quickstart.sh) in a copy of the repository in a
-#      fresh temporary folder with nothing beside it: the product needs no ../shared; then,
+#  11. the README's first command (scripts/quickstart.sh --no-win64) in a copy of the
+#      repository in a fresh temporary folder with nothing beside it: the product needs no
+#      ../shared; then,
 #      with the release `tensioner` it built: docs/cli.md's examples checked against the
 #      program (scripts/cli-examples.py --check), and params/paper-fit.json and .ssv must be
 #      what `tensioner fit --paper --write-params` writes (the identification is the product's)
@@ -181,16 +182,18 @@ EOF
 
 step "README's first command in a copy of the repository with nothing beside it (scripts/quickstart.sh)"
 # The tracked files (and new, not ignored ones) of this work tree, copied into an empty
-# temporary folder: no ../shared, no target/. The build caches are shared (CARGO_TARGET_DIR,
-# WIN64_BUILD_DIR) only to save compile time; they hold no sources, and the binaries are
-# rebuilt from the copy's path, so a path fixed at build time would point into the empty folder.
+# temporary folder: no ../shared, no target/. The build cache is shared (CARGO_TARGET_DIR)
+# only to save compile time; it holds no sources, and the binaries are rebuilt from the
+# copy's path, so a path fixed at build time would point into the empty folder. linux64 only
+# (--no-win64), as on a fresh machine without the cross toolchain: steps 3-5 built and tested
+# the DLL, and rebuilding it from the copy's path cost about a minute.
 alone=$(mktemp -d)
 mkdir "$alone/HydraulicTensioner"
 git ls-files -z --cached --others --exclude-standard | while IFS= read -r -d '' f; do
     [[ -e $f ]] && printf '%s\0' "$f"
 done | tar --null -T - -cf - | tar -xf - -C "$alone/HydraulicTensioner"
 (cd "$alone/HydraulicTensioner" &&
-    CARGO_TARGET_DIR="$target_dir" WIN64_BUILD_DIR="$target_dir/win64-build" scripts/quickstart.sh) |
+    CARGO_TARGET_DIR="$target_dir" scripts/quickstart.sh --no-win64) |
     tee "$alone/quickstart.out"
 grep -q 'worst |error|' "$alone/quickstart.out" || { echo "FAILED: quickstart printed no paper comparison" >&2; exit 1; }
 rm -rf "$alone"

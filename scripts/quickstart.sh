@@ -39,10 +39,12 @@ quietly cargo build --release --quiet -p fmu-pack -p tensioner-cli
 fmu=$(quietly cargo run --release --quiet -p fmu-pack -- "${pack_flags[@]}")
 # fmu-pack's own messages (win64 skipped or built, the platforms), not the compilers'.
 grep '^fmu-pack: \(win64\|platforms\)' "$log" || true
-echo "FMU: $fmu"
+# fmu-pack writes the FMI 3.0 archive beside the FMI 2.0 one.
+fmu3=${fmu%.fmu}-fmi3.fmu
+echo "FMU: $fmu (FMI 2.0), $fmu3 (FMI 3.0)"
 echo
 cargo run --release --quiet -p tensioner-cli -- rig --plot target/baseline-loop.png
 echo
 cargo run --release --quiet -p tensioner-cli -- paper
 echo
-echo "FMU: $fmu   loop plot: target/baseline-loop.png"
+echo "FMU: $fmu, $fmu3   loop plot: target/baseline-loop.png"

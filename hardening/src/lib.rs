@@ -1,5 +1,5 @@
 //! Hardening of the HydraulicTensioner FMU: a small importer over the exported C functions
-//! ([`host`]), random FMI call sequences with their invariants ([`calls`], shared by the
+//! ([`host`]; its FMI 3.0 twin [`host3`]), random FMI call sequences with their invariants ([`calls`], shared by the
 //! property tests, the fuzz target in `fuzz/` and the corpus replay test) and the
 //! scenario helpers of the physical, soak, concurrency and rig-versus-FMU tests
 //! ([`scenario`]).
@@ -12,4 +12,5 @@ compile_error!("tensioner-hardening's recording logger needs x86-64 (see host.rs
 
 pub mod calls;
 pub mod host;
+pub mod host3;
 pub mod scenario;

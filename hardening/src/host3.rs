@@ -84,6 +84,11 @@ pub enum Kind {
 pub struct SavedState3(fmi3FMUState);
 
 impl SavedState3 {
+    /// A handle `fmi3GetFMUState` gave.
+    pub fn of(handle: fmi3FMUState) -> SavedState3 {
+        SavedState3(handle)
+    }
+
     /// The handle the FMU gave.
     pub fn handle(&self) -> fmi3FMUState {
         self.0

@@ -2,7 +2,7 @@
 //! ([`host`]; its FMI 3.0 twin [`host3`]), random FMI call sequences with their invariants ([`calls`], shared by the
 //! property tests, the fuzz target in `fuzz/` and the corpus replay test) and the
 //! scenario helpers of the physical, soak, concurrency and rig-versus-FMU tests
-//! ([`scenario`]).
+//! ([`scenario`]); the FMI 3.0 state tables ([`standard3`]).
 //!
 //! x86-64 only: the recording logger relies on variadic and fixed-arity calls passing their
 //! arguments alike (see [`host`]).
@@ -14,3 +14,4 @@ pub mod calls;
 pub mod host;
 pub mod host3;
 pub mod scenario;
+pub mod standard3;

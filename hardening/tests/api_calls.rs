@@ -90,6 +90,8 @@ fn op() -> impl Strategy<Value = Op> {
             .prop_map(|(inst, which, kind, null)| Op::Status { inst, which, kind, null }),
         1 => (inst(), 0u8..3).prop_map(|(inst, which)| Op::NotProvided { inst, which }),
         1 => inst().prop_map(|inst| Op::CheckReset { inst }),
+        8 => (inst(), any::<u8>(), val(), vr())
+            .prop_map(|(inst, call, val, vr)| Op::Fmi3 { inst, call, val, vr }),
     ]
 }
 

@@ -411,6 +411,43 @@ fn seeds() -> Vec<(&'static str, Vec<Op>)> {
         });
     }
     all.push(("step-sizes", steps));
+
+    // FMI 3.0: a Co-Simulation run with a checkpoint and a Model Exchange event iteration,
+    // beside an FMI 2.0 instance (calls by their index in hardening/src/calls/fmi3.rs).
+    let f = |inst: u8, call: u8, val: Val, k: u8| Op::Fmi3 {
+        inst,
+        call,
+        val,
+        vr: Known(k),
+    };
+    let t0 = Val::Table(0);
+    let mut fmi3 = init(A);
+    fmi3.extend([f(A, 0, t0, 0), f(A, 3, t0, 0), f(A, 4, t0, 0)]);
+    fmi3.extend((0..6).map(|_| f(A, 5, t0, 0)));
+    fmi3.extend([f(A, 6, Val::Bound(0), 1), f(A, 6, Val::Table(4), 1)]);
+    fmi3.extend((0..12).map(|k| f(A, 7, t0, k)));
+    fmi3.extend((0..12).map(|k| f(A, 18, t0, k)));
+    fmi3.push(f(A, 10, t0, 0));
+    fmi3.extend((0..4).map(|_| f(A, 5, t0, 0)));
+    fmi3.push(drive(A, 8, 1, 1));
+    fmi3.extend([
+        f(A, 11, t0, 0),
+        f(A, 5, t0, 0),
+        f(A, 8, t0, 0),
+        f(A, 7, t0, 1),
+    ]);
+    fmi3.extend([f(A, 9, t0, 0), f(A, 5, t0, 0)]);
+    fmi3.extend([
+        f(B, 1, t0, 0),
+        f(B, 3, t0, 0),
+        f(B, 4, t0, 0),
+        f(B, 12, t0, 0),
+    ]);
+    fmi3.extend([f(B, 13, t0, 0), f(B, 14, Val::Table(4), 0)]);
+    fmi3.extend([f(B, 15, Val::Bound(0), 0), f(B, 16, t0, 0), f(B, 17, t0, 0)]);
+    fmi3.extend([f(B, 12, t0, 0), f(B, 13, t0, 0), f(B, 10, t0, 0)]);
+    fmi3.extend([f(B, 8, t0, 0), f(B, 7, t0, 2), f(B, 2, t0, 0)]);
+    all.push(("fmi3", fmi3));
     all
 }
 

@@ -200,7 +200,13 @@ pub fn decode(data: &[u8]) -> Vec<Op> {
                 inst,
                 which: r.u8() % 3,
             },
-            _ => Op::CheckReset { inst },
+            24 => Op::CheckReset { inst },
+            _ => Op::Fmi3 {
+                inst,
+                call: r.u8(),
+                val: r.val(),
+                vr: r.vr(),
+            },
         };
         ops.push(op);
     }
@@ -414,6 +420,16 @@ pub fn encode(ops: &[Op]) -> Vec<u8> {
             }
             Op::NotProvided { inst, which } => w.0.extend_from_slice(&[23, *inst, *which]),
             Op::CheckReset { inst } => w.0.extend_from_slice(&[24, *inst]),
+            Op::Fmi3 {
+                inst,
+                call,
+                val,
+                vr,
+            } => {
+                w.0.extend_from_slice(&[25, *inst, *call]);
+                w.val(*val);
+                w.vr(*vr);
+            }
         }
     }
     w.0

@@ -32,14 +32,22 @@
 //! - Every instance and FMU state is freed at the end, some states by `fmi2FreeFMUstate`, the
 //!   others with their instance (a leak shows under LeakSanitizer or valgrind).
 //!
+//! - FMI 3.0 ([`Op::Fmi3`], [`fmi3`]): a status other than `fmi3OK`, `fmi3Warning`,
+//!   `fmi3Error` never; a call the FMI 3.0 state tables refuse (`crate::standard3`, with
+//!   this FMU's listed deviations) is an error; an error is logged as "fmi3Xxx: reason"
+//!   (never in FMI 2.0's words) and changes no state (but a failed `fmi3DoStep`); a call the
+//!   tables allow is never refused for the state; a successful call moves the instance
+//!   where FMI 3.0 says; values, derivatives and output derivatives read are finite.
+//!
 //! Any violation is a panic with a description, which the fuzzer reports as a crash.
 //!
 //! Files: [`ops`] (the operations), [`codec`] (bytes), [`runner`] (the [`Runner`] and its
 //! dispatch), [`invariants`] (the checks after every call), [`standard`] (state masks, log
 //! categories), and one file per group of operations: [`instances`], [`values`],
-//! [`stepping`], [`fmu_states`], [`status`].
+//! [`stepping`], [`fmu_states`], [`status`]; [`fmi3`] for the FMI 3.0 calls.
 
 mod codec;
+mod fmi3;
 mod fmu_states;
 mod instances;
 mod invariants;

@@ -160,7 +160,16 @@ pub enum Op {
     NotProvided { inst: u8, which: u8 },
     /// `fmi2Reset`, then a fixed run that must match a fresh instance's bit for bit.
     CheckReset { inst: u8 },
+    /// One FMI 3.0 call (`call`, modulo the list of `calls::fmi3`) on the FMI 3.0 instance of
+    /// slot `inst` (its own slots, beside the FMI 2.0 ones), with `val` and `vr` as its
+    /// argument where it takes one.
+    Fmi3 {
+        inst: u8,
+        call: u8,
+        val: Val,
+        vr: Vr,
+    },
 }
 
 /// Number of opcodes.
-pub const OPCODES: u8 = 25;
+pub const OPCODES: u8 = 26;

@@ -63,6 +63,8 @@ pub struct Runner {
     /// throughput (a 1 s step at rest is some 35 000 integrator steps, 1e300 s hits the
     /// FMU's step budget); the property tests and the regression inputs keep them.
     pub max_step: f64,
+    /// The FMI 3.0 instances ([`Op::Fmi3`]), freed with the runner.
+    pub(super) fmi3: Vec<Option<super::fmi3::Slot3>>,
 }
 
 impl Default for Runner {
@@ -149,6 +151,7 @@ impl Runner {
             tally: Tally::default(),
             op_index: 0,
             max_step: f64::INFINITY,
+            fmi3: (0..INSTANCES).map(|_| None).collect(),
         }
     }
 
@@ -297,6 +300,12 @@ impl Runner {
             } => self.status(*inst, *which, *kind, *null),
             Op::NotProvided { inst, which } => self.not_provided(*inst, *which),
             Op::CheckReset { inst } => self.check_reset(*inst),
+            Op::Fmi3 {
+                inst,
+                call,
+                val,
+                vr,
+            } => self.fmi3_call(*inst, *call, *val, *vr),
         }
     }
 }

@@ -45,7 +45,7 @@ pub enum VarType {
 /// Admissible values of a parameter or input; checked on every set and on every file load.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum Range {
-    /// `0 < x <= max`.
+    /// `0 < x <= max`, and not subnormal (`x >= f64::MIN_POSITIVE`).
     Positive(f64),
     /// `0 <= x <= max`.
     NonNegative(f64),
@@ -76,7 +76,9 @@ impl Range {
             return Err(format!("{} is not a finite number", x));
         }
         let ok = match self {
-            Range::Positive(max) => x > 0.0 && x <= max,
+            // A subnormal number is positive but too small to divide by: a chamber volume of
+            // 5e-324 m3 made the pressure's derivative infinite (found by the fuzzer).
+            Range::Positive(max) => x >= f64::MIN_POSITIVE && x <= max,
             Range::NonNegative(max) => (0.0..=max).contains(&x),
             Range::Closed(lo, hi) => (lo..=hi).contains(&x),
             Range::Fraction => (0.0..1.0).contains(&x),
@@ -87,6 +89,10 @@ impl Range {
             return Ok(());
         }
         Err(match self {
+            Range::Positive(max) if x > 0.0 && x < f64::MIN_POSITIVE => format!(
+                "{} is outside (0, {}]: a subnormal number, too small to compute with",
+                x, max
+            ),
             Range::Positive(max) => format!("{} is outside (0, {}]", x, max),
             Range::NonNegative(max) => format!("{} is outside [0, {}]", x, max),
             Range::Closed(lo, hi) => format!("{} is outside [{}, {}]", x, lo, hi),
@@ -763,3 +769,23 @@ pub const MODEL_IDENTIFIER: &str = "HydraulicTensioner";
 /// `tests/variable_table.rs` pins it to the table's structure and fails when one changes
 /// without the other.
 pub const GUID: &str = "{6b1f6f5e-3c0e-4d2a-9a57-5e2c7a1d0009}";
+
+#[cfg(test)]
+mod tests {
+    use super::Range;
+
+    #[test]
+    fn a_positive_range_refuses_zero_subnormals_and_the_excess() {
+        let r = Range::Positive(1e-3);
+        assert!(r.check(f64::MIN_POSITIVE).is_ok());
+        assert!(r.check(1e-3).is_ok());
+        let subnormal = r.check(5e-324).unwrap_err();
+        assert!(subnormal.contains("subnormal"), "{}", subnormal);
+        assert!(r.check(0.0).unwrap_err().contains("outside (0, 0.001]"));
+        assert!(r.check(2e-3).is_err());
+        assert!(r
+            .check(f64::NAN)
+            .unwrap_err()
+            .contains("not a finite number"));
+    }
+}

@@ -74,12 +74,13 @@ fn regression_inputs_replay_clean() {
     eprintln!("regressions: {} inputs, {:?}", n, t);
     assert!(n >= 2);
     if !short_steps() {
-        // huge-step-at-rest: 1e300 s with the plunger at rest. Rest is a steady state (the
-        // squeeze film settles the ball, docs/physics.md), so the integrator's steps grow
-        // and the call completes; before, the ball cycled and the call ended on the FMU's
-        // step budget.
+        // huge-step-at-rest: 1e300 s with the plunger at rest. It once ended on the FMU's
+        // step budget (the ball cycled on its seat); then rest became steady and the call
+        // completed; now a step over 1e6 s is refused up front (the runner checks that the
+        // error names communicationStepSize), and no step fails. stroke-leaves-its-range
+        // completes its first step.
         assert_eq!(t.failed_steps, 0, "{:?}", t);
-        assert!(t.steps >= 2, "{:?}", t);
+        assert!(t.steps >= 1, "{:?}", t);
     }
 }
 
@@ -455,7 +456,8 @@ fn seeds() -> Vec<(&'static str, Vec<Op>)> {
 fn regressions() -> Vec<(&'static str, Vec<Op>)> {
     let mut huge = init(A);
     // 1e300 s at rest: never returned while the ball cycled on its seat ~500 times a second
-    // (now rest is steady and the step completes).
+    // (then rest became steady and the step completed; since steps over 1e6 s are refused,
+    // it is an error naming communicationStepSize).
     huge.push(Op::DoStep {
         inst: A,
         current: Cur::Exact,

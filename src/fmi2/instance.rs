@@ -54,6 +54,13 @@ pub const TIME_RELATIVE_TOLERANCE: f64 = 1e-10;
 /// Absolute floor of the time match (s), for times near zero.
 pub const TIME_ABSOLUTE_TOLERANCE: f64 = 1e-13;
 
+/// The longest communication step (s) `fmi2DoStep` takes: some eleven days, beyond any run
+/// of a timing drive (its slowest process, the leak-down of a loaded plunger, takes
+/// seconds). A step of 3.7e302 s at rest completed and left `plunger.FMean` infinite: the
+/// step's pressure integral overflowed before it was divided by the step (found by the
+/// hardening suite's call sequences).
+pub const MAX_COMMUNICATION_STEP: f64 = 1e6;
+
 /// Whether two times are the same communication point (Reference-FMUs' `isClose`).
 pub fn is_close(a: f64, b: f64) -> bool {
     let d = (a - b).abs();
@@ -623,6 +630,12 @@ impl Instance {
                 h
             ));
         }
+        if h > MAX_COMMUNICATION_STEP {
+            return Err(format!(
+                "communicationStepSize = {} s is longer than {} s, which is no step of a timing drive (and the step's pressure integral, for plunger.FMean, would overflow towards 1e300 s)",
+                h, MAX_COMMUNICATION_STEP
+            ));
+        }
         let t = self.core.time;
         if !current.is_finite() || !is_close(current, t) {
             return Err(format!(
@@ -631,6 +644,12 @@ impl Instance {
             ));
         }
         let t_end = current + h;
+        if !t_end.is_finite() {
+            return Err(format!(
+                "the step from {} s over {} s ends at {} s",
+                current, h, t_end
+            ));
+        }
         if t_end <= t {
             return Err(format!(
                 "the step ends at {} s, not after the instance time {} s",

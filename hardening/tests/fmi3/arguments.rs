@@ -385,9 +385,8 @@ fn non_finite_and_absurd_values_are_errors_and_the_instance_goes_on() {
 /// communication step of 3.7e302 s at rest succeeds, and then `plunger.FMean` (the mean force
 /// over the step, from the integral of the pressure over it) reads `inf` or NaN: the
 /// integral, some 1e5 Pa x 3.7e302 s, overflows. Either the step must be refused or its
-/// outputs finite. Ignored until the fix lands in src/fmi2 (reported to the lead).
+/// outputs finite: the FMU now refuses steps over `MAX_COMMUNICATION_STEP` (1e6 s).
 #[test]
-#[ignore = "known bug in the FMI 2.0 layer's mean force over absurd steps (reported)"]
 fn an_absurdly_long_step_is_refused_or_leaves_finite_outputs() {
     let cs = Fmu3::cs("long step");
     cs.init();

@@ -147,11 +147,14 @@ pub struct Api {
     pub mask: u32,
 }
 
+/// Declares one [`Api`] constant per line, `NAME = "fmiXName", mask;` (FMI 3.0's table in
+/// `crate::fmi3::state` uses it too).
 macro_rules! apis {
     ($( $(#[$doc:meta])* $id:ident = $name:literal, $mask:expr; )*) => {
         $( $(#[$doc])* pub const $id: Api = Api { name: $name, mask: $mask }; )*
     };
 }
+pub(crate) use apis;
 
 apis! {
     /// Logging can be changed in every live state.

@@ -10,14 +10,8 @@
 //! the getters, for diagnosis) are allowed.
 
 use crate::fmi2::state::{
-    Api, State, ANY, LIVE, ME_READABLE, ME_RUNNING, READABLE, RUNNING, SET, SNAPSHOT,
+    apis, Api, State, ANY, LIVE, ME_READABLE, ME_RUNNING, READABLE, RUNNING, SET, SNAPSHOT,
 };
-
-macro_rules! apis {
-    ($( $(#[$doc:meta])* $id:ident = $name:literal, $mask:expr; )*) => {
-        $( $(#[$doc])* pub const $id: Api = Api { name: $name, mask: $mask }; )*
-    };
-}
 
 apis! {
     /// Logging can be changed in every live state.

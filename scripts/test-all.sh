@@ -4,8 +4,9 @@
 #   1. cargo fmt --check, cargo clippy -D warnings (whole workspace, all targets)
 #   2. cargo test (whole workspace but fmu-tests, which needs the packed FMU); the hardening
 #      suite in release; the quick memcheck of the C API tests and the hardening suite on
-#      those release binaries (scripts/valgrind.sh --quick, ~2 min); 60 s of libFuzzer on the
-#      C API under ASan/LSan (scripts/fuzz.sh)
+#      those release binaries (scripts/valgrind.sh --quick, ~2.5 min), and beside it, on the
+#      core memcheck leaves idle, 60 s of libFuzzer on the C API under ASan/LSan
+#      (scripts/fuzz.sh)
 #   3. the FMU crate built by Debian's rustc 1.63 (scripts/win64/check-163.sh): the win64
 #      DLL is built by that compiler, so 1.63 breakage must fail here, not at release
 #   4. fmu-pack --require-win64, twice: the two FMI 2.0 FMUs must be byte-identical, and the
@@ -19,7 +20,8 @@
 #      (scripts/build-fmusim.sh, ~5 s) and run on both FMUs in CS, ME CVODE and ME Euler,
 #      against each other and the rig (tests/fmusim/run.sh, ~2 s)
 #   9. a quick part of the FMPy harness with CPython under memcheck, failing only on errors
-#      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min)
+#      and leaks of the FMU's HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick, ~1.5 min,
+#      run beside 8 and 10)
 #  10. the chain-drive example's CI case (examples/chain-drive/run.sh --short): the FMU in a
 #      running timing drive on Exudyn (its own venv), physics tests of the fast drive, a few
 #      ms of the detailed drive, the coupling tests; ~2-4 min
@@ -66,6 +68,34 @@ done
 started=$SECONDS
 step() { printf '\n==> [%ss] %s\n' "$((SECONDS - started))" "$*"; }
 
+# Two long checks run on one core each (valgrind serializes a program's threads; libFuzzer
+# here is one process): each runs beside other steps, on the core those leave idle, instead
+# of after them. `beside NAME CMD...` starts CMD in the background with its output in a log;
+# `joined NAME` waits for it, prints the log and fails the run if it failed. Whatever is still
+# running when the script exits (a failure elsewhere) is stopped.
+logs=$(mktemp -d)
+declare -A background=()
+beside() {
+    local name=$1
+    shift
+    "$@" >"$logs/$name.log" 2>&1 &
+    background[$name]=$!
+}
+joined() {
+    local name=$1 status=0
+    wait "${background[$name]}" || status=$?
+    unset "background[$name]"
+    cat "$logs/$name.log"
+    ((status == 0)) || { echo "FAILED: $name (exit $status; its output above)" >&2; exit 1; }
+}
+unpacked=
+cleanup() {
+    local pid
+    for pid in "${background[@]}"; do kill "$pid" 2>/dev/null || true; done
+    rm -rf "$logs" ${unpacked:+"$unpacked"}
+}
+trap cleanup EXIT
+
 packages=(libclang-dev clang python3 python3-venv valgrind jq
     cmake make pkg-config libxml2-dev zlib1g-dev libminizip-dev)
 if ((win64)); then
@@ -105,12 +135,13 @@ cargo test --workspace --exclude fmu-tests --exclude tensioner-hardening
 step "hardening: property, extreme-grid, soak, concurrency, rig-vs-FMU tests (release)"
 cargo test --release -p tensioner-hardening
 
-step "memcheck, quick: C API tests, instantiate/free cycles, call sequences, corpus, concurrency (scripts/valgrind.sh --quick)"
-# The release binaries of the step above (no new build but the lib's unit tests).
+step "memcheck, quick: C API tests, instantiate/free cycles, call sequences, corpus, concurrency (scripts/valgrind.sh --quick); beside it, 60 s of libFuzzer on the C API under AddressSanitizer/LeakSanitizer (scripts/fuzz.sh)"
+# The release binaries of the step above (no new build but the lib's unit tests). The fuzzer
+# builds in its own target directory (fuzz/target) and reports after memcheck.
+beside fuzz scripts/fuzz.sh 60
 scripts/valgrind.sh --quick
-
-step "fuzz the C API for 60 s under AddressSanitizer/LeakSanitizer (scripts/fuzz.sh)"
-scripts/fuzz.sh 60
+echo "--- the fuzzer, run beside memcheck:"
+joined fuzz
 
 if ((win64)); then
     step "rustc 1.63 build of the FMU crate (scripts/win64/check-163.sh)"
@@ -141,8 +172,7 @@ done
 
 if ((win64)); then
     step "win64 DLL under wine vs linux64 .so (scripts/win64/test-wine.sh)"
-    unpacked=$(mktemp -d)
-    trap 'rm -rf "$unpacked"' EXIT
+    unpacked=$(mktemp -d) # removed by cleanup on exit
     python3 -m zipfile -e "$fmu" "$unpacked"
     # GUID and value references from the packed model description, not retyped here.
     read -r guid vr_s vr_v vr_f < <(python3 - "$unpacked/modelDescription.xml" <<'EOF'
@@ -163,11 +193,14 @@ HYDRAULIC_TENSIONER_FMU=$fmu HYDRAULIC_TENSIONER_FMU3=$fmu3 cargo test -p fmu-te
 step "FMPy harness (tests/fmpy/run.sh)"
 HYDRAULIC_TENSIONER_FMU=$fmu HYDRAULIC_TENSIONER_FMU3=$fmu3 TENSIONER_BIN="$target_dir/debug/tensioner" tests/fmpy/run.sh
 
+# FMPy under memcheck runs beside fmusim and the chain drive (it reads the packed FMU, which
+# the quickstart repacks: it is joined before that).
+step "FMPy under memcheck, quick, scoped to HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick): started, it reports after the chain drive"
+HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" beside fmpy-memcheck scripts/valgrind-fmpy.sh --quick
+
 step "fmusim (Reference FMUs v0.0.39) on the FMI 2.0 and 3.0 FMUs, CS and ME (tests/fmusim/run.sh)"
 HYDRAULIC_TENSIONER_FMU=$fmu HYDRAULIC_TENSIONER_FMU3=$fmu3 TENSIONER_BIN="$target_dir/debug/tensioner" tests/fmusim/run.sh
 
-step "FMPy under memcheck, quick, scoped to HydraulicTensioner.so (scripts/valgrind-fmpy.sh --quick)"
-HYDRAULIC_TENSIONER_FMU=$fmu TENSIONER_BIN="$target_dir/debug/tensioner" scripts/valgrind-fmpy.sh --quick
 
 step "chain-drive example, CI case (examples/chain-drive/run.sh --short)"
 drive_out=$(HYDRAULIC_TENSIONER_FMU=$fmu examples/chain-drive/run.sh --short | tail -n 1)
@@ -179,6 +212,9 @@ missing = [k for k in need if not isinstance(s.get(k), (int, float))]
 assert not missing, f"summary.json lacks {missing}"
 print("chain drive:", ", ".join(f"{k} = {s[k]:.4g}" for k in need))
 EOF
+
+step "FMPy under memcheck (run beside fmusim and the chain drive)"
+joined fmpy-memcheck
 
 step "README's first command in a copy of the repository with nothing beside it (scripts/quickstart.sh)"
 # The tracked files (and new, not ignored ones) of this work tree, copied into an empty

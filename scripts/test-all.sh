@@ -7,8 +7,8 @@
 #      those release binaries (scripts/valgrind.sh --quick, ~2.5 min), and beside it, on the
 #      core memcheck leaves idle, 60 s of libFuzzer on the C API under ASan/LSan
 #      (scripts/fuzz.sh)
-#   3. the FMU crate built by Debian's rustc 1.63 (scripts/win64/check-163.sh): the win64
-#      DLL is built by that compiler, so 1.63 breakage must fail here, not at release
+#   3. (within 4) the win64 DLL built by Debian's rustc 1.63 (scripts/win64/build-dll.sh):
+#      1.63 breakage fails here, not at release
 #   4. fmu-pack --require-win64, twice: the two FMI 2.0 FMUs must be byte-identical, and the
 #      two FMI 3.0 ones (reproducible)
 #   5. the win64 DLL from the FMU under wine against the linux64 .so from the FMU
@@ -144,8 +144,9 @@ echo "--- the fuzzer, run beside memcheck:"
 joined fuzz
 
 if ((win64)); then
-    step "rustc 1.63 build of the FMU crate (scripts/win64/check-163.sh)"
-    scripts/win64/check-163.sh >/dev/null
+    # The DLL is built by Debian's rustc 1.63 (scripts/win64/build-dll.sh) inside the packing:
+    # 1.63 breakage fails there. scripts/win64/check-163.sh, the same build for linux, is for
+    # machines without the cross toolchain; here it would compile the crate a second time.
     pack_flags=(--require-win64)
 else
     pack_flags=(--no-win64)

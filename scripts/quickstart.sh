@@ -36,15 +36,20 @@ quietly() {
 
 echo "Building (a few minutes on a fresh machine; build output in $log) ..."
 quietly cargo build --release --quiet -p fmu-pack -p tensioner-cli
-fmu=$(quietly cargo run --release --quiet -p fmu-pack -- "${pack_flags[@]}")
+# The two programs are run as built, not through `cargo run -p` one at a time: cargo unifies
+# the dependencies' features over the packages of each invocation, so building one alone
+# after both rebuilt it (some 40 s each, twice).
+# (The repository sets no target-dir of its own: cargo's is CARGO_TARGET_DIR or target/.)
+release=${CARGO_TARGET_DIR:-target}/release
+fmu=$(quietly "$release/fmu-pack" "${pack_flags[@]}")
 # fmu-pack's own messages (win64 skipped or built, the platforms), not the compilers'.
 grep '^fmu-pack: \(win64\|platforms\)' "$log" || true
 # fmu-pack writes the FMI 3.0 archive beside the FMI 2.0 one.
 fmu3=${fmu%.fmu}-fmi3.fmu
 echo "FMU: $fmu (FMI 2.0), $fmu3 (FMI 3.0)"
 echo
-cargo run --release --quiet -p tensioner-cli -- rig --plot target/baseline-loop.png
+"$release/tensioner" rig --plot target/baseline-loop.png
 echo
-cargo run --release --quiet -p tensioner-cli -- paper
+"$release/tensioner" paper
 echo
 echo "FMU: $fmu, $fmu3   loop plot: target/baseline-loop.png"
